@@ -147,7 +147,7 @@ def _dotted(data: dict, prefix: str = "") -> set[str]:
     return out
 
 
-@pytest.mark.parametrize("preset", ["ideal", "thesis-irb1600id"])
+@pytest.mark.parametrize("preset", preset_names())
 def test_preset_keys_are_scenario_keys(preset):
     data = tomllib.loads((PRESETS / f"{preset}.toml").read_text())
     assert _dotted(data) <= set(scenario_keys())
@@ -324,3 +324,97 @@ def test_a_cone_cup_without_a_rim_is_refused_by_its_depth():
         parse_scenario(d)
     d["cup"]["depth"] = 1.0
     parse_scenario(d)
+
+
+QUARTER_TURN_Z = [0.70710678118654752, 0.0, 0.0, 0.70710678118654752]
+
+
+def _with_fixture(**fixture) -> dict:
+    d = _ideal()
+    base = {
+        "name": "plate",
+        "uframe": {"pos": [100.0, 200.0, 0.0], "quat": QUARTER_TURN_Z},
+        "oframe": {"pos": [10.0, 0.0, 5.0]},
+        "actual": {"pos": [101.0, 200.0, 0.0], "quat": [1.0, 0.0, 0.0, 0.0]},
+        "spheres": [
+            {"name": "F1", "at": [1.0, 2.0, 3.0], "radius": 10.0, "post_radius": 4.0},
+            {"name": "F2", "at": [0.0, 0.0, 0.0], "radius": 8.0, "role": "verify"},
+        ],
+    }
+    d["fixture"] = {**base, **fixture}
+    return d
+
+
+def test_fixture_spheres_lie_at_actual_oframe_at_and_cad_at_uframe_oframe_at():
+    """uframe turned 90 deg about z: (x, y, z) -> (-y, x, z); oframe * at = (11, 2, 8)."""
+    s = parse_scenario(_with_fixture())
+    plain, f1, f2 = s.spheres  # the plain [[spheres]] first, then the fixture's
+    assert plain.name == _ideal()["spheres"][0]["name"]
+    assert f1.nominal_centre == pytest.approx((98.0, 211.0, 8.0), abs=1e-9)
+    assert f1.centre == pytest.approx((112.0, 202.0, 8.0), abs=1e-9)
+    assert (f1.radius, f1.post_radius, f2.radius) == (10.0, 4.0, 8.0)
+    assert f2.centre == pytest.approx((111.0, 200.0, 5.0), abs=1e-9)
+    assert s.fixture is not None and s.fixture.name == "plate"
+    assert [x.role for x in s.fixture.spheres] == ["reference", "verify"]
+    assert s.fixture.spheres[0].at == (1.0, 2.0, 3.0)
+    assert parse_scenario(_ideal()).fixture is None
+
+
+def test_a_fixture_without_actual_stands_where_cad_says():
+    d = _with_fixture()
+    del d["fixture"]["actual"]
+    s = parse_scenario(d)
+    assert s.fixture is not None and s.fixture.actual == s.fixture.uframe
+    assert all(x.centre == x.nominal_centre for x in s.spheres)
+    d["fixture"]["actual"] = {"pos": [0.0, 0.0, 0.0]}  # the rotation from uframe
+    actual = parse_scenario(d).fixture.actual
+    assert actual == PoseData((0.0, 0.0, 0.0), tuple(QUARTER_TURN_Z))
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        ({"name": None}, r"fixture\.name.*missing"),
+        ({"uframe": {"quat": [0, 0, 0, 0]}}, r"fixture\.uframe\.quat.*not be zero"),
+        ({"spheres": [{"name": "F", "radius": 1.0}]}, r"fixture\.spheres\[0\]\.at.*missing"),
+        (
+            {"spheres": [{"name": "F", "at": [0, 0, 0], "radius": 5.0, "role": "spare"}]},
+            r"fixture\.spheres\[0\]\.role.*one of reference, verify",
+        ),
+        (
+            {"spheres": [{"name": "F", "at": [0, 0, 0], "radius": 5.0, "post_radius": 5.0}]},
+            r"fixture\.spheres\[0\]\.post_radius.*thinner",
+        ),
+        (
+            {"spheres": [{"name": "S1", "at": [0, 0, 0], "radius": 5.0}]},
+            r"spheres.*unique",
+        ),
+        ({"colour": "red"}, r"fixture\.colour.*unknown"),
+    ],
+)
+def test_fixture_keys_are_checked(change, message):
+    d = _with_fixture(**change)
+    d["fixture"] = {k: v for k, v in d["fixture"].items() if v is not None}
+    with pytest.raises(ScenarioError, match=message) as err:
+        parse_scenario(d, "my.toml")
+    assert str(err.value).startswith("my.toml")
+
+
+@pytest.mark.parametrize(
+    ("key", "value", "message"),
+    [
+        ("joint_offset_deg", [0, 0, 0, 0, 0, 1.5], r"robot\.joint_offset_deg.*within \+-1 deg"),
+        ("link_error_mm", [0, -6, 0, 0, 0, 0], r"robot\.link_error_mm.*within \+-5 mm"),
+        ("link_error_mm", [0.1, 0.2], r"robot\.link_error_mm.*6 numbers"),
+    ],
+)
+def test_kinematic_errors_are_checked(key, value, message):
+    d = _ideal()
+    d["robot"][key] = value
+    with pytest.raises(ScenarioError, match=message):
+        parse_scenario(d, "my.toml")
+
+
+def test_kinematic_errors_default_to_none():
+    robot = load_scenario("thesis-irb1600id").robot
+    assert robot.joint_offset_deg == (0.0,) * 6 and robot.link_error_mm == (0.0,) * 6

@@ -26,7 +26,9 @@ bit 1 = wrist centre behind the lower arm (the elbow past stretched), bit 0 = ax
 
 from __future__ import annotations
 
+import dataclasses
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -252,3 +254,44 @@ def ik_nearest(flange: Mat, q_ref: np.ndarray, geo: ArmGeometry = IRB1600ID) -> 
     if best is None:
         raise CellError("ERR_OUTSIDE_REACH", "the path leaves the reach of the robot")
     return best
+
+
+LINKS = ("d1", "a1", "a2", "a3", "d4", "d6")
+"""The link dimensions a link error list (scenario key ``robot.link_error_mm``) gives, in order."""
+
+
+@dataclass(frozen=True)
+class Arm:
+    """An arm whose joints stand at the controller's joint angles plus ``zero`` (deg), with
+    the link dimensions of ``geo``: the physical arm of a cell with kinematic errors (the
+    controller's model is ``Arm(geo)`` of the nominal geometry). Joint arguments and results
+    are always the controller's (reported) angles."""
+
+    geo: ArmGeometry
+    zero: tuple[float, ...] = (0.0,) * 6
+
+    @classmethod
+    def with_errors(
+        cls, geo: ArmGeometry, joint_offset_deg: Sequence[float], link_error_mm: Sequence[float]
+    ) -> Arm:
+        """The arm ``geo`` with the true-minus-nominal errors: joint zeros and LINKS (mm)."""
+        changes = {n: getattr(geo, n) + float(e) for n, e in zip(LINKS, link_error_mm, strict=True)}
+        return cls(dataclasses.replace(geo, **changes), tuple(float(v) for v in joint_offset_deg))
+
+    def _physical(self, q_deg: np.ndarray | Sequence[float]) -> np.ndarray:
+        return np.asarray(q_deg, dtype=np.float64) + np.array(self.zero)
+
+    def flange(self, q_deg: np.ndarray | Sequence[float]) -> Mat:
+        """Flange pose (base frame, 4x4) at the controller's joints ``q_deg``."""
+        return fk_matrix(self._physical(q_deg), self.geo)
+
+    def jacobian(self, q_deg: np.ndarray, point: Vec) -> Mat:
+        """Translational Jacobian (3, 6, mm/rad) of a flange-fixed point (base frame)."""
+        return jacobian(self._physical(q_deg), point, self.geo)
+
+    def nearest(self, flange: Mat, q_ref: np.ndarray) -> np.ndarray:
+        """The controller's joints closest to ``q_ref`` that put this arm's flange on
+        ``flange`` (closed form: the errors keep the arm ortho-parallel with a spherical
+        wrist)."""
+        zero = np.array(self.zero)
+        return ik_nearest(flange, np.asarray(q_ref, dtype=np.float64) + zero, self.geo) - zero

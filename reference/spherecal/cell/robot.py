@@ -21,9 +21,9 @@ from ..rapid.errors import MotionStop
 from ..rapid.types import STOPPOINT
 from . import contact as ct
 from .errors import CellError
-from .kinematics import MODELS, confdata, fk_matrix, ik, ik_nearest, jacobian, within_limits
+from .kinematics import MODELS, confdata, fk_matrix, ik, ik_nearest, within_limits
 from .physics import LEAST_SERVO, Drift, Play, physical_offset, press, servo_stiffness
-from .scenario import Scenario
+from .scenario import Scenario, physical_arm
 from .transforms import Mat, Vec, inv, matrix_to_quat, pose, quat_to_matrix, rotation_angle
 
 UNUSED = 9e9
@@ -85,7 +85,8 @@ class Cell:
 
     def __init__(self, scenario: Scenario, seed: int | None = None) -> None:
         self.scenario = scenario
-        self.geo = MODELS[scenario.robot.model]
+        self.geo = MODELS[scenario.robot.model]  # the controller's model (nominal)
+        self.arm = physical_arm(scenario)  # the physical arm (kinematic errors)
         self.rng = np.random.default_rng(seed)
         self._base = pose(scenario.robot.base.pos, scenario.robot.base.quat)
         self._base_inv = inv(self._base)
@@ -145,16 +146,18 @@ class Cell:
         return objs
 
     def _flange_world(self, q: np.ndarray) -> Mat:
+        """The flange (world) where the controller's model puts it at joints q."""
         return self._base @ fk_matrix(q, self.geo)
 
     def _probe_of(self, q: np.ndarray) -> Vec:
-        """True probe centre (world) of joints q, without the physical offset."""
-        return (self._flange_world(q) @ self._tcp_true)[:3, 3]
+        """True probe centre (world) of joints q (the physical arm), without the physical
+        offset."""
+        return (self._base @ self.arm.flange(q) @ self._tcp_true)[:3, 3]
 
     def jacobian_at(self, q: np.ndarray, point_world: Vec) -> Mat:
-        """World Jacobian (mm/rad) of a point fixed to the flange."""
+        """World Jacobian (mm/rad) of a point fixed to the flange of the physical arm."""
         p_base = (self._base_inv @ np.append(point_world, 1.0))[:3]
-        return self._base[:3, :3] @ jacobian(q, p_base, self.geo)
+        return self._base[:3, :3] @ self.arm.jacobian(q, p_base)
 
     def _draw_offset(self, q: np.ndarray) -> Vec:
         noise = self.scenario.noise
@@ -381,9 +384,9 @@ class Cell:
         return rest, push, ct.held(obj, rest, -push / over if over > 0.0 else obj.normal(rest))
 
     def _soft_rest(
-        self, f_end: Mat, q_end: np.ndarray, p_ref: Vec, offset: Vec, pc: Vec, obj: ct.Obstacle
+        self, q_end: np.ndarray, p_ref: Vec, offset: Vec, pc: Vec, obj: ct.Obstacle
     ) -> None:
-        """Where a soft-servo move ends after touching ``obj`` at ``pc``.
+        """Where a soft-servo move to the joints ``q_end`` ends after touching ``obj`` at ``pc``.
 
         Frictionless model: the servo pulls the probe towards its reference ``p_ref``; if that is
         free the probe slides over the object and arrives; otherwise it rests where sliding
@@ -393,9 +396,10 @@ class Cell:
             self._arrive(q_end, p_ref, offset)
             return
         rest, push, held = self._rest_on(p_ref, pc, obj)
-        f_rest = f_end.copy()
+        # the physical arm's joints with the flange shifted from q_end's by rest - p_ref
+        f_rest = self.arm.flange(q_end)
         f_rest[:3, 3] += self._base_inv[:3, :3] @ (rest - p_ref)
-        q_link = ik_nearest(f_rest, q_end, self.geo)
+        q_link = self.arm.nearest(f_rest, q_end)
         self._offset = offset
         self._press(q_link, q_end, rest, push, held, obj.name)
 
@@ -430,7 +434,7 @@ class Cell:
                 raise self._collide(
                     ik_nearest(_interp(f0, f1, t), self.q_cmd, self.geo), pc, obj.name
                 )
-            self._soft_rest(f1, q_end, p1, offset, pc, obj)
+            self._soft_rest(q_end, p1, offset, pc, obj)
         seconds += self._inpos_change(zone, speed, inpos)
         self._advance(seconds)
         self._refresh_signals()
@@ -496,7 +500,7 @@ class Cell:
                     self._advance(s * seconds)
                     raise self._collide(prev_q + t * (q - prev_q), pc, obj.name)
                 p_ref = self._probe_of(q_end) + offset
-                self._soft_rest(fk_matrix(q_end, self.geo), q_end, p_ref, offset, pc, obj)
+                self._soft_rest(q_end, p_ref, offset, pc, obj)
                 break
             prev_p, prev_q = p, q
         else:
@@ -619,7 +623,7 @@ class Cell:
         q_stop = ik_nearest(f_stop, self.q_cmd, self.geo)
         p_stop = p0 + t_stop * (p1 - p0)
         if self.soft:
-            self._soft_rest(f_stop, q_stop, p_stop, offset, pc, obj)
+            self._soft_rest(q_stop, p_stop, offset, pc, obj)
         elif float((pc - p_stop) @ n) > self.scenario.probe.search_compliance + 1e-9:
             self._advance(seconds)
             raise self._collide(q_c, pc, obj.name)

@@ -18,7 +18,8 @@ import numpy as np
 
 from ..rapid.values import F32_MAX, copy_value
 from .contact import Cone
-from .kinematics import MODELS, within_limits
+from .kinematics import MODELS, Arm, within_limits
+from .transforms import pose
 
 R = TypeVar("R")
 
@@ -68,11 +69,24 @@ ORIGIN = PoseData()
 
 @dataclass(frozen=True)
 class RobotData:
-    """The arm: its model (kinematics), base frame in world and start joints (deg)."""
+    """The arm: its model (kinematics), base frame in world, start joints (deg) and the
+    kinematic errors of the physical arm, true minus the controller's model: joint zeros (deg;
+    the arm stands at the reported joints plus these) and link dimensions (mm, in the order
+    of ``kinematics.LINKS``). Zero (the default): the arm is its model."""
 
     model: str = key("IRB1600ID-4/1.5")
     base: PoseData = ORIGIN
     start_joints: tuple[float, ...] = key((0.0, 0.0, 0.0, 0.0, 30.0, 0.0))
+    joint_offset_deg: tuple[float, ...] = key((0.0,) * 6)
+    link_error_mm: tuple[float, ...] = key((0.0,) * 6)
+
+
+MAX_JOINT_OFFSET_DEG = 1.0
+"""Largest joint zero error a scenario may give (deg): an uncalibrated arm is off by hundredths
+of a degree; a larger value is a unit slip (radians, arc minutes)."""
+
+MAX_LINK_ERROR_MM = 5.0
+"""Largest link dimension error a scenario may give (mm): real ones are tenths of a mm."""
 
 
 @dataclass(frozen=True)
@@ -102,6 +116,37 @@ class SphereData:
     radius: float = key(minimum=0.0)
     post_radius: float = key(0.0, minimum=0.0)
     post_length: float = key(0.0, minimum=0.0)
+
+    def __post_init__(self) -> None:
+        _take_likes(self)
+
+
+@dataclass(frozen=True, kw_only=True)
+class FixtureSphereData:
+    """A sphere of the fixture, given in its object frame: ``at`` is the CAD centre (mm); the
+    post, radius and name as a plain sphere's; ``role`` "reference" (measured to correct the
+    work object) or "verify" (kept out of the correction, measured to check it)."""
+
+    name: str = key()
+    at: tuple[float, float, float] = key()
+    radius: float = key(minimum=0.0)
+    post_radius: float = key(0.0, minimum=0.0)
+    post_length: float = key(0.0, minimum=0.0)
+    role: str = key("reference", choices=("reference", "verify"))
+
+
+@dataclass(frozen=True, kw_only=True)
+class FixtureData:
+    """A fixture carrying spheres: ``uframe`` is its CAD pose in world (what the program's
+    wobjdata holds), ``oframe`` the object frame on it, ``actual`` its true pose in world.
+    Each sphere truly lies at actual * oframe * at, and CAD says uframe * oframe * at
+    (``fixture_spheres``)."""
+
+    name: str = key()
+    uframe: PoseData = ORIGIN
+    oframe: PoseData = ORIGIN
+    actual: PoseData = key(None, like="uframe")  # noqa: RUF009 (key() is a field)
+    spheres: tuple[FixtureSphereData, ...] = ()
 
     def __post_init__(self) -> None:
         _take_likes(self)
@@ -210,6 +255,7 @@ class Scenario:
     compliance: ComplianceData
     motion: MotionData
     signals: tuple[SignalData, ...]
+    fixture: FixtureData | None = None
     source: str = "<memory>"
 
 
@@ -225,6 +271,7 @@ TABLES: dict[str, type] = {
     "compliance": ComplianceData,
     "motion": MotionData,
     "signals": SignalData,
+    "fixture": FixtureData,
 }
 HEAD = ("name", "description")  # the fields of Scenario that the [scenario] table holds
 
@@ -242,7 +289,13 @@ def _dotted(prefix: str, record: type) -> list[str]:
     out: list[str] = []
     for f in fields(record):
         name = f"{prefix}.{f.name}"
-        out += _dotted(name, PoseData) if hints[f.name] is PoseData else [name]
+        hint = hints[f.name]
+        inner = PoseData if hint is PoseData else next(iter(get_args(hint)), None)
+        out += (
+            _dotted(name, inner)
+            if isinstance(inner, type) and dataclasses.is_dataclass(inner)
+            else [name]
+        )
     return out
 
 
@@ -377,14 +430,58 @@ def _robot(r: _Reader) -> RobotData:
         raise r.fail("model", f"unknown robot model {robot.model!r}; known: {', '.join(MODELS)}")
     if not within_limits(np.array(robot.start_joints), MODELS[robot.model]):
         raise r.fail("start_joints", f"outside the working range of {robot.model}")
+    for name, limit, unit in (
+        ("joint_offset_deg", MAX_JOINT_OFFSET_DEG, "deg"),
+        ("link_error_mm", MAX_LINK_ERROR_MM, "mm"),
+    ):
+        if max(abs(v) for v in getattr(robot, name)) > limit:
+            raise r.fail(name, f"each error must be within +-{limit:g} {unit}")
     return robot
+
+
+def _check_post(r: _Reader, sphere: SphereData | FixtureSphereData) -> None:
+    if sphere.post_radius >= sphere.radius > 0:
+        raise r.fail("post_radius", "the post must be thinner than the sphere")
 
 
 def _sphere(r: _Reader) -> SphereData:
     sphere = r.record(SphereData)
-    if sphere.post_radius >= sphere.radius > 0:
-        raise r.fail("post_radius", "the post must be thinner than the sphere")
+    _check_post(r, sphere)
     return sphere
+
+
+def _fixture(r: _Reader) -> FixtureData:
+    spheres = []
+    for t in r.tables("spheres"):
+        sphere = t.record(FixtureSphereData)
+        _check_post(t, sphere)
+        spheres.append(sphere)
+    heads = tuple(f.name for f in fields(FixtureData) if f.name != "spheres")
+    return FixtureData(**r.values(FixtureData, heads), spheres=tuple(spheres))
+
+
+def fixture_spheres(fixture: FixtureData) -> tuple[SphereData, ...]:
+    """The fixture's spheres as cell spheres in world: centre = actual * oframe * at,
+    nominal_centre = uframe * oframe * at (posts vertical, as every sphere's)."""
+    oframe = pose(fixture.oframe.pos, fixture.oframe.quat)
+    true = pose(fixture.actual.pos, fixture.actual.quat) @ oframe
+    cad = pose(fixture.uframe.pos, fixture.uframe.quat) @ oframe
+
+    def world(frame: np.ndarray, at: tuple[float, float, float]) -> tuple[float, float, float]:
+        x, y, z = (float(v) for v in frame[:3, :3] @ np.array(at) + frame[:3, 3])
+        return x, y, z
+
+    return tuple(
+        SphereData(
+            name=s.name,
+            centre=world(true, s.at),
+            nominal_centre=world(cad, s.at),
+            radius=s.radius,
+            post_radius=s.post_radius,
+            post_length=s.post_length,
+        )
+        for s in fixture.spheres
+    )
 
 
 CUP_MIN_RIM = 1e-3
@@ -445,9 +542,12 @@ def parse_scenario(data: dict[str, Any], where: str = "<memory>") -> Scenario:
     cup_t = top.get("cup")
     table = top.table("table").record(TableData)
     spheres = tuple(_sphere(t) for t in top.tables("spheres"))
+    fixture = _fixture(top.table("fixture")) if top.get("fixture") is not None else None
+    if fixture is not None:
+        spheres += fixture_spheres(fixture)
     names = [s.name for s in spheres]
     if len(set(names)) != len(names):
-        raise top.fail("spheres", "sphere names must be unique")
+        raise top.fail("spheres", "sphere names must be unique (spheres and fixture.spheres)")
     signals = tuple(_signal(t) for t in top.tables("signals"))
     if len({s.name.lower() for s in signals}) != len(signals):
         raise top.fail("signals", "signal names must be unique")
@@ -464,6 +564,7 @@ def parse_scenario(data: dict[str, Any], where: str = "<memory>") -> Scenario:
         compliance=_compliance(top.table("compliance")),
         motion=top.table("motion").record(MotionData),
         signals=signals,
+        fixture=fixture,
         source=where,
     )
     top.done()
@@ -490,6 +591,12 @@ def cad_tooldata(scenario: Scenario) -> list[Any]:
     """The probe's tooldata from its drawing (``probe.cad_tcp``): what a TCP calibration starts
     from and corrects."""
     return _probe_tooldata(scenario.probe.cad_tcp)
+
+
+def physical_arm(scenario: Scenario) -> Arm:
+    """The scenario's physical arm: its model with the kinematic errors of ``[robot]``."""
+    robot = scenario.robot
+    return Arm.with_errors(MODELS[robot.model], robot.joint_offset_deg, robot.link_error_mm)
 
 
 def preset_names() -> list[str]:
