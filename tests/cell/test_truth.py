@@ -129,9 +129,16 @@ def test_with_errors_the_effective_uframe_maps_cad_onto_the_model_points():
     assert np.degrees(rotation_angle(actual.T @ fit.frame.rotation)) > 1e-3
 
 
-def test_the_fixture_centres_are_the_scenario_spheres():
-    assert truth.fixture_centres(FIXTURE) == pytest.approx(
-        np.array([s.centre for s in FIXTURE.spheres]), abs=1e-9
+def test_the_fixture_centres_are_actual_oframe_at_in_the_fixture_order():
+    fixture = FIXTURE.fixture
+    assert fixture is not None
+    frame = pose(fixture.actual.pos, fixture.actual.quat) @ pose(
+        fixture.oframe.pos, fixture.oframe.quat
+    )
+    expected = np.array([(frame @ np.append(s.at, 1.0))[:3] for s in reversed(fixture.spheres)])
+    flipped = dataclasses.replace(fixture, spheres=fixture.spheres[::-1])
+    assert truth.fixture_centres(dataclasses.replace(FIXTURE, fixture=flipped)) == pytest.approx(
+        expected, abs=1e-9
     )
     with pytest.raises(ValueError, match="no \\[fixture\\]"):
         truth.fixture_centres(IDEAL)

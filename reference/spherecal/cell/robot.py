@@ -7,6 +7,8 @@ reference, the probe is elsewhere by that offset. In contact under soft servo th
 object while the reference lies beyond it; the servo spring and the drive train, in series, share
 the push, and the encoders report a point inside the contact surface (``physics``). With stiff
 servos a contact is a collision (ERR_COLL_STOP), and the robot stays at the contact point.
+The controller's model (IK of targets, every report) is the nominal geometry ``geo``; the probe
+and the physics follow the physical arm ``arm``, which has the scenario's kinematic errors.
 """
 
 from __future__ import annotations

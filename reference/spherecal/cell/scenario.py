@@ -460,27 +460,34 @@ def _fixture(r: _Reader) -> FixtureData:
     return FixtureData(**r.values(FixtureData, heads), spheres=tuple(spheres))
 
 
+def fixture_cad_points(fixture: FixtureData) -> np.ndarray:
+    """The CAD centres of the fixture's spheres in its uframe (oframe * at), N x 3 (mm)."""
+    oframe = pose(fixture.oframe.pos, fixture.oframe.quat)
+    at = np.array([s.at for s in fixture.spheres], dtype=np.float64).reshape(-1, 3)
+    return np.asarray(at @ oframe[:3, :3].T + oframe[:3, 3], dtype=np.float64)
+
+
 def fixture_spheres(fixture: FixtureData) -> tuple[SphereData, ...]:
     """The fixture's spheres as cell spheres in world: centre = actual * oframe * at,
     nominal_centre = uframe * oframe * at (posts vertical, as every sphere's)."""
-    oframe = pose(fixture.oframe.pos, fixture.oframe.quat)
-    true = pose(fixture.actual.pos, fixture.actual.quat) @ oframe
-    cad = pose(fixture.uframe.pos, fixture.uframe.quat) @ oframe
+    points = fixture_cad_points(fixture)
 
-    def world(frame: np.ndarray, at: tuple[float, float, float]) -> tuple[float, float, float]:
-        x, y, z = (float(v) for v in frame[:3, :3] @ np.array(at) + frame[:3, 3])
-        return x, y, z
+    def world(frame: PoseData) -> list[tuple[float, float, float]]:
+        t = pose(frame.pos, frame.quat)
+        return [(float(x), float(y), float(z)) for x, y, z in points @ t[:3, :3].T + t[:3, 3]]
 
     return tuple(
         SphereData(
             name=s.name,
-            centre=world(true, s.at),
-            nominal_centre=world(cad, s.at),
+            centre=true,
+            nominal_centre=cad,
             radius=s.radius,
             post_radius=s.post_radius,
             post_length=s.post_length,
         )
-        for s in fixture.spheres
+        for s, true, cad in zip(
+            fixture.spheres, world(fixture.actual), world(fixture.uframe), strict=True
+        )
     )
 
 

@@ -23,7 +23,7 @@ from numpy.typing import ArrayLike
 
 from ..frames import Fit, Frame, best_fit
 from .kinematics import MODELS, Arm
-from .scenario import Scenario, load_scenario, physical_arm
+from .scenario import FixtureData, Scenario, fixture_cad_points, load_scenario, physical_arm
 from .transforms import Mat, Vec, inv, matrix_to_quat, pose, rotation_angle
 
 DEFAULT_SCENARIO = "fixture-irb1600id"
@@ -93,22 +93,16 @@ def absolute_error(
     )
 
 
-def _fixture_cad(scenario: Scenario) -> np.ndarray:
-    """The fixture's CAD sphere centres in its uframe (oframe * at), N x 3."""
-    fixture = scenario.fixture
-    if fixture is None:
+def _fixture(scenario: Scenario) -> FixtureData:
+    if scenario.fixture is None:
         raise ValueError(f"scenario {scenario.name!r} has no [fixture]")
-    oframe = pose(fixture.oframe.pos, fixture.oframe.quat)
-    return np.array([(oframe @ np.append(s.at, 1.0))[:3] for s in fixture.spheres])
+    return scenario.fixture
 
 
 def fixture_centres(scenario: Scenario) -> np.ndarray:
     """The fixture's true sphere centres in world (N x 3), in the order of fixture.spheres."""
-    fixture = scenario.fixture
-    if fixture is None:
-        raise ValueError(f"scenario {scenario.name!r} has no [fixture]")
-    actual = pose(fixture.actual.pos, fixture.actual.quat)
-    return np.asarray(Frame(actual[:3, :3], actual[:3, 3]).apply(_fixture_cad(scenario)))
+    centres = {s.name: s.centre for s in scenario.spheres}
+    return np.array([centres[s.name] for s in _fixture(scenario).spheres], dtype=np.float64)
 
 
 def effective_fit(
@@ -120,7 +114,9 @@ def effective_fit(
     (oframe * at, every fixture sphere, reference and verify) onto the model points of their
     true centres; ``max_err`` / ``mean_err`` are what no rigid frame can absorb (mm)."""
     true = fixture_centres(scenario)
-    return best_fit(_fixture_cad(scenario), model_points(scenario, true, orient, tool_pos))
+    return best_fit(
+        fixture_cad_points(_fixture(scenario)), model_points(scenario, true, orient, tool_pos)
+    )
 
 
 def effective_uframe(
@@ -137,9 +133,8 @@ def effective_uframe(
 def report(scenario: Scenario) -> str:
     """The fixture's displacement from CAD, the absolute error at its spheres and the
     effective uframe, as a table."""
-    fixture = scenario.fixture
+    fixture = _fixture(scenario)
     true = fixture_centres(scenario)
-    assert fixture is not None  # fixture_centres has refused a scenario without one
     errors = absolute_error(scenario, true)
     actual, cad = (pose(p.pos, p.quat) for p in (fixture.actual, fixture.uframe))
     lines = [
@@ -155,7 +150,9 @@ def report(scenario: Scenario) -> str:
         lines.append(f"  {sphere.name:<8} {sphere.role:<9} {moved:8.3f}  {err:8.3f}")
     lines.append(f"  absolute error min {errors.min():.3f} max {errors.max():.3f}")
     fit = effective_fit(scenario)
-    move = np.linalg.norm(fit.frame.apply(_fixture_cad(scenario)) - true, axis=1).max()
+    move = np.linalg.norm(
+        fit.frame.apply(fixture_cad_points(_fixture(scenario))) - true, axis=1
+    ).max()
     turn = math.degrees(rotation_angle(actual[:3, :3].T @ fit.frame.rotation))
     lines.append(
         f"effective uframe from fixture.actual: {move:.3f} mm at the spheres at most, "
