@@ -126,7 +126,11 @@ def effective_uframe(
 ) -> Frame:
     """The truth a corrected uframe is compared with: the rigid frame that puts the fixture's
     CAD points where the controller's model sees the true ones (``effective_fit``). Without
-    kinematic errors (and with the default tool) it is ``fixture.actual``."""
+    kinematic errors (and with the default tool) it is ``fixture.actual``. To score a
+    correction measured with some tooldata pass its TCP as ``tool_pos`` (e.g. the calibrated
+    one): the centres the program measures are the model points of that flange point. The
+    orientation of the program's probing serves as ``orient`` (the model's and the true TCP's
+    differ by the tiny angle the errors give, and the error field varies slowly with it)."""
     return effective_fit(scenario, orient, tool_pos).frame
 
 
