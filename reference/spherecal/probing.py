@@ -21,7 +21,7 @@ from .rapid.runtime import Program
 from .rapidlib import RAPID_DIR, rapid_num
 
 FIT_LIBRARY = ("LinAlgQR.mod", "SphereFit.mod")  # scFitSphere and what it needs
-LIBRARY = (*FIT_LIBRARY, "scProbe.mod")
+LIBRARY = (*FIT_LIBRARY, "scProbe.mod", "scLocate.mod")
 #: The fewest touches ProbeSphere takes (its argument check in rapid/scProbe.mod: count < 4).
 MIN_POINTS = 4
 #: The probing modes (``spherecal probe --mode``, benchmarks/probing_study.py) and what each is;

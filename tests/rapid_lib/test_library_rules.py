@@ -48,6 +48,7 @@ def test_the_files_parse_and_have_handlers_to_check():
         "LinAlgQR",
         "SphereFit",
         "scProbe",
+        "scLocate",
         "TcpCalib",
         "FitSphereRW6",
     }
@@ -98,6 +99,7 @@ def test_records_are_global_and_prefixed():
         "scsphfit",
         "scprbargs",
         "scprbtouch",
+        "sclocargs",
         "sctcpres",
         "sctcpargs",
         "sctcpsph",
@@ -134,6 +136,12 @@ def test_each_capacity_fits_the_one_below_it():
     assert const_value("SC_PRB_MAXPTS") <= const_value("SC_FIT_MAXPTS")
     # scTcpSolve: 3 rows per pose
     assert 3 * const_value("SC_TCP_MAXPOSES") <= const_value("SC_LSQ_MAXROWS")
+
+
+def test_a_locating_push_stays_within_the_deepest_push():
+    """scLocateSphere pushes at most one step plus the undetected depth (< FreeTol <
+    SC_LOC_STEP) past the contact: two steps must fit in SC_PRB_MAXPUSH (scProbe.mod)."""
+    assert 2 * const_value("SC_LOC_STEP") <= const_value("SC_PRB_MAXPUSH")
 
 
 def test_loops_that_count_down_say_their_step():
