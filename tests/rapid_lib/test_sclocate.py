@@ -100,19 +100,29 @@ def expected_fault(ref, shift) -> tuple[str, int, float]:
 # ----------------------------------------------------------------------------- found
 
 
+#: The stated limit (docs/api.md): Reach less a 1 mm margin for the depth a touch needs to be
+#: seen held (0.51 mm in this cell: benchmarks/locate_limit.py).
+LIMIT = REACH - 1.0
 SHIFTS_5 = [5.0 * d for d in random_directions(4, seed=10)]
-SHIFTS_NEAR = [(REACH - 0.5) * d for d in random_directions(3, seed=11)]
-WORST = [np.array([0.0, 0.0, REACH - 0.5]), np.array([0.0, 0.0, -(REACH - 0.5)])]
+SHIFTS_NEAR = [LIMIT * d for d in random_directions(3, seed=11)]
+
+
+def along_the_lines() -> list[np.ndarray]:
+    """LIMIT along and against each touch line: where the geometry puts the limit."""
+    _, ref = cell((0.0, 0.0, 0.0))
+    return [s * LIMIT * d for d in touch_lines(ref) for s in (1.0, -1.0)]
 
 
 @pytest.mark.parametrize(
-    "shift", SHIFTS_5 + SHIFTS_NEAR + WORST, ids=lambda s: "_".join(f"{v:.1f}" for v in s)
+    "shift",
+    SHIFTS_5 + SHIFTS_NEAR + along_the_lines(),
+    ids=lambda s: "_".join(f"{v:.1f}" for v in s),
 )
 def test_a_displaced_sphere_is_located(shift):
-    """5 mm and Reach - 0.5 mm in random directions, and straight along touch 1 both ways (the
-    nominal centre above the sphere: the touch reaches deepest; below it: the sphere meets the
-    probe earliest): the centre within 1 mm of the truth, Located moved by the same offset,
-    soft servo off, the robot back at the top outer point."""
+    """5 mm and the limit in random directions, and the limit along and against each touch line
+    (against: the touch reaches deepest; along: the sphere meets the probe earliest): the
+    centre within 1 mm of the truth, Located moved by the same offset, soft servo off, the
+    robot back at the top outer point."""
     prober, ref = cell(shift)
     out = locate(prober, ref)
     centre = np.array(out["Centre"])
@@ -124,7 +134,7 @@ def test_a_displaced_sphere_is_located(shift):
     assert out["Located"][2] == ref[2]
     assert prober.ctrl.cell.soft == {}
     here = np.array(prober.ctrl.cell.robtarget(prober.tool, WOBJ0)[0])
-    assert np.linalg.norm(here - (nominal + [0.0, 0.0, OUTER])) < 0.5
+    assert np.linalg.norm(here - (nominal + OUTER * touch_lines(ref)[0])) < 0.5
 
 
 def fine_error(prober: Prober, ref, mode: str) -> float:
