@@ -40,7 +40,9 @@ def cell(shift: np.ndarray, seed: int = 1) -> tuple[Prober, list[Any]]:
     return prober, reference_target(prober.ctrl, prober.tool, nominal, RC)
 
 
-def locate(shift: np.ndarray, seed: int = 1) -> tuple[Prober, dict[str, Any] | None]:
+def locate(
+    shift: np.ndarray, seed: int = 1, **options: Any
+) -> tuple[Prober, dict[str, Any] | None]:
     prober, ref = cell(shift, seed)
     try:
         res = prober.prog.call(
@@ -52,6 +54,7 @@ def locate(shift: np.ndarray, seed: int = 1) -> tuple[Prober, dict[str, Any] | N
             ContactRadius=RC,
             Located=ref,
             CycleTime=0.0,
+            **options,
         )
     except RapidError:
         return prober, None
@@ -117,6 +120,12 @@ def main() -> None:
             f"{label}: cycle time {np.mean(times):.1f} s (mean of {len(times)}), coarse centre "
             f"error up to {max(errs):.2f} mm"
         )
+    errs40 = []
+    for s in five:
+        out40 = locate(s, Softness=40.0)[1]
+        assert out40 is not None
+        errs40.append(np.linalg.norm(np.array(out40["Centre"]) - TRUE))
+    print(f"5 mm at Softness 40 (ProbeSphere's default): coarse error up to {max(errs40):.2f} mm")
     for mode in ("soft", "zero-force", "contact"):
         located = []
         for seed, shift in enumerate(five, start=1):

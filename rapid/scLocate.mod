@@ -21,10 +21,12 @@ MODULE scLocate(SYSMODULE, NOSTEPIN)
     ! soft servo on; a soft search to rc + Reach in steps of at most SC_PRB_SEARCHSTEP (held:
     ! ERR_SC_EARLYCONTACT); the locating search to rc - Reach in steps of at most SC_LOC_STEP,
     ! each checked; the first held step is the contact and its reading the point (the push
-    ! past the contact is at most one step + FreeTol <= SC_PRB_MAXPUSH); the checked soft
+    ! past the contact is at most one step + the undetected depth, < 2 * SC_LOC_STEP <=
+    ! SC_PRB_MAXPUSH); the checked soft
     ! back-out to ro; soft servo off. Every stiff move keeps at least rc + SC_PRB_OUTERGAP / 2
-    ! from any sphere centre within Reach of nominal. The limit: every sphere whose centre lies
-    ! within Reach (< ContactRadius) of nominal is found (docs/api.md, scLocateSphere).
+    ! from any sphere centre within Reach of nominal. The limit: every line meets a sphere
+    ! whose centre lies within Reach (< ContactRadius) of nominal; less the depth a touch needs
+    ! to be seen held, stated as Reach - 1 mm (docs/api.md, scLocateSphere, "The limit").
     ! Soft servo is off on every exit path (normal, ERROR, UNDO).
     !
     ! Errors RAISEd to the caller (see docs/api.md):
@@ -43,8 +45,8 @@ MODULE scLocate(SYSMODULE, NOSTEPIN)
 
     ! Default of \Reach, mm: the locating search covers rc - Reach .. rc + Reach on each line.
     CONST num SC_LOC_REACH := 10;
-    ! Longest locating step, mm: bounds the push past the contact (one step + FreeTol, which
-    ! must stay within SC_PRB_MAXPUSH = 5 mm) and so the force on the sphere.
+    ! Longest locating step, mm: bounds the push past the contact (one step + the undetected
+    ! depth, about FreeTol < one step: within SC_PRB_MAXPUSH = 5 mm) and so the force.
     CONST num SC_LOC_STEP := 2;
     ! Largest residual of a touch from the fitted sphere of radius rc, mm: beyond it a touch
     ! met something else. The soft readings lag the contact by well under 1 mm (docs/api.md).

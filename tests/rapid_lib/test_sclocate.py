@@ -11,15 +11,20 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
+from pathlib import Path
 
 import numpy as np
 import pytest
 from spherecal.cell.scenario import ObstacleData, Scenario, load_scenario
 from spherecal.cell.transforms import quat_to_matrix
-from spherecal.probing import WOBJ0, Prober, reference_target
+from spherecal.probing import WOBJ0, Prober, library_files, reference_target
+from spherecal.rapid.controller import VirtualController
 from spherecal.rapid.errors import RapidError
+from spherecal.rapid.runtime import Program
 from spherecal.rapidlib import rapid_num
 
+ROOT = Path(__file__).resolve().parents[2]
 THESIS = load_scenario("thesis-irb1600id")
 TRUE = np.array(THESIS.spheres[0].centre)
 RC = 15.0
@@ -306,3 +311,44 @@ def test_every_push_is_bounded_by_one_step():
     step = rapid_num("scLocate.mod", "SC_LOC_STEP")
     assert max(depths) > 0.3  # the touches pushed
     assert max(depths) <= step + 0.3 / 0.9
+
+
+# ----------------------------------------------------------------------------- integrator
+
+FIXTURE = Path(__file__).resolve().parent / "locate_integrator.mod"
+
+
+def run_fixture(shift) -> tuple[VirtualController, Program]:
+    """The fixture in the thesis cell with the ball shift (mm) away from its nominal place."""
+    sp = THESIS.spheres[0]
+    centre = tuple(float(v) for v in TRUE + np.asarray(shift, dtype=float))
+    ball = dataclasses.replace(sp, centre=centre, nominal_centre=sp.centre)
+    ctrl = VirtualController(scenario=dataclasses.replace(THESIS, spheres=(ball,)), seed=1)
+    sources = {str(p): p.read_text(encoding="latin-1") for p in library_files()}
+    sources[str(FIXTURE)] = FIXTURE.read_text(encoding="latin-1")
+    prog = ctrl.load_sources(sources, strict=True)
+    assert prog.run("main") == "end"
+    return ctrl, prog
+
+
+def test_integrator_measures_a_ball_5_mm_off():
+    shift = np.array([3.0, -4.0, 0.0])
+    ctrl, prog = run_fixture(shift)
+    assert prog.get("lastError") == ""
+    assert np.linalg.norm(np.array(prog.get("ballCentre")) - TRUE - shift) < 0.25
+    assert ctrl.cell.soft == {}
+
+
+def test_integrator_reports_a_ball_beyond_the_limit():
+    ctrl, prog = run_fixture((0.0, 0.0, -(REACH + 0.5)))
+    assert prog.get("lastError") == "ERR_SC_NOCONTACT"
+    assert ctrl.pendant.lines[-1] == "No ball within 9 mm of nominal"
+    assert ctrl.cell.soft == {}
+
+
+def test_docs_example_is_the_fixture():
+    """docs/api.md shows locate_integrator.mod verbatim, so the documented example runs."""
+    doc = (ROOT / "docs" / "api.md").read_text(encoding="utf-8")
+    section = doc.split("## scLocateSphere (scLocate.mod)", 1)[1].split("\n## ", 1)[0]
+    blocks = re.findall(r"```\n(MODULE .*?ENDMODULE\n)```", section, re.S)
+    assert blocks and blocks[-1] == FIXTURE.read_text(encoding="latin-1")
