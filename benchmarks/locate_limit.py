@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 from spherecal.cell.scenario import load_scenario
 from spherecal.cell.transforms import quat_to_matrix
-from spherecal.probing import WOBJ0, Prober, reference_target
+from spherecal.probing import Prober, reference_target
 from spherecal.rapid.errors import RapidError
 from spherecal.rapidlib import rapid_num
 
@@ -45,20 +45,10 @@ def locate(
 ) -> tuple[Prober, dict[str, Any] | None]:
     prober, ref = cell(shift, seed)
     try:
-        res = prober.prog.call(
-            "scLocateSphere",
-            prober.tool,
-            WOBJ0,
-            ref,
-            [0.0] * 3,
-            ContactRadius=RC,
-            Located=ref,
-            CycleTime=0.0,
-            **options,
-        )
+        out = prober.locate(ref, ContactRadius=RC, Located=ref, CycleTime=0.0, **options)
     except RapidError:
         return prober, None
-    return prober, res.outputs
+    return prober, out
 
 
 def found(shift: np.ndarray) -> bool:
@@ -95,8 +85,12 @@ def fine_error(prober: Prober, ref: list[Any], mode: str) -> float:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--random", type=int, default=10, help="random directions besides the lines")
+    ap.add_argument(
+        "--random", type=int, default=10, help="random directions besides the lines (>= 4)"
+    )
     args = ap.parse_args()
+    if args.random < 4:
+        ap.error("--random must be at least 4: the 5 mm runs use the first four directions")
     rng = np.random.default_rng(1)
     lines = touch_lines()
     dirs = [s * d for d in lines for s in (1.0, -1.0)]

@@ -181,6 +181,12 @@ class Prober:
     def fit(self, points: np.ndarray, guess: Sequence[float]) -> list[Any]:
         return fit(self.prog, points, guess)
 
+    def locate(self, ref: list[Any], **options: Any) -> dict[str, Any]:
+        """scLocateSphere (rapid/scLocate.mod) at Reference, taught at the nominal centre;
+        returns its outputs: Centre, and Located and CycleTime when passed."""
+        res = self.prog.call("scLocateSphere", self.tool, WOBJ0, ref, [0.0] * 3, **options)
+        return res.outputs
+
     def probe_sphere(
         self, index: int, count: int, start_angle: float = 0.0, **options: Any
     ) -> SphereResult:

@@ -50,15 +50,7 @@ def cell(shift, scen: Scenario = THESIS, seed: int = 1) -> tuple[Prober, list]:
 
 
 def locate(prober: Prober, ref, **options):
-    res = prober.prog.call(
-        "scLocateSphere",
-        prober.tool,
-        WOBJ0,
-        ref,
-        [0.0] * 3,
-        **{"ContactRadius": RC, "Located": ref, **options},
-    )
-    return res.outputs
+    return prober.locate(ref, **{"ContactRadius": RC, "Located": ref, **options})
 
 
 def expect_fault(prober: Prober, ref, name: str, touch: int, **options) -> None:
@@ -256,7 +248,7 @@ def test_operator_abort_during_a_touch_runs_undo():
     prober, ref = cell((3.0, 0.0, 0.0))
     prober.ctrl.abort_at = 0.5 * (start + end)
     res = prober.prog.call("scLocateSphere", prober.tool, WOBJ0, ref, [0.0] * 3)
-    assert res.value is None
+    assert res.value is None  # ended by the abort (Program.call returns, outputs unset)
     assert prober.ctrl.cell.soft == {}
     assert prober.ctrl.pendant.lines[-1] == "Locating 3 of 5"
     assert prober.ctrl.clock.now == pytest.approx(0.5 * (start + end))
