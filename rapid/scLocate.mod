@@ -1,7 +1,7 @@
 MODULE scLocate(SYSMODULE, NOSTEPIN)
     ! Copyright (c) 2026 the SphereCal contributors; MIT licence (LICENSE in the repository).
     !
-    ! SphereCal scLocate: find a sphere that stands up to Reach from its nominal place with a
+    ! SphereCal scLocate: find a sphere that stands up to Reach - 1 mm from its nominal place with a
     ! few coarse touches under soft servo, so that ProbeSphere can then be taught at the
     ! located centre. Needs scProbe (soft-servo helpers, scPrbTravel, its errors), SphereFit
     ! (scFitSphere) and LinAlgQR (ERR_SC_BADARG).
@@ -16,30 +16,30 @@ MODULE scLocate(SYSMODULE, NOSTEPIN)
     !   located sphere). Writes "Locating i of 5" on the pendant. No module data carries
     !   state between calls. RECORD sclocargs is internal (the resolved arguments).
     !
-    ! Touches: one straight down the tool axis, four at 45 deg from it, 90 deg
-    ! apart. Each: stiff travel at ro = rc + Reach + SC_PRB_OUTERGAP from the nominal centre;
-    ! soft servo on; a soft search to rc + Reach in steps of at most SC_PRB_SEARCHSTEP (held:
+    ! Touches: one straight down the tool axis, four at 45 deg from it, 90 deg apart. Each:
+    ! stiff travel at ro = rc + Reach + SC_PRB_OUTERGAP from the nominal centre; soft servo on;
+    ! a soft search to rc + Reach in steps of at most SC_PRB_SEARCHSTEP (held:
     ! ERR_SC_EARLYCONTACT); the locating search to rc - Reach in steps of at most SC_LOC_STEP,
     ! each checked; the first held step is the contact and its reading the point (the push
     ! past the contact is at most one step + the undetected depth, < 2 * SC_LOC_STEP <=
-    ! SC_PRB_MAXPUSH); the checked soft
-    ! back-out to ro; soft servo off. Every stiff move keeps at least rc + SC_PRB_OUTERGAP / 2
-    ! from any sphere centre within Reach of nominal. The limit: every line meets a sphere
-    ! whose centre lies within Reach (< ContactRadius) of nominal; less the depth a touch needs
-    ! to be seen held, stated as Reach - 1 mm (docs/api.md, scLocateSphere, "The limit").
+    ! SC_PRB_MAXPUSH); the checked soft back-out to ro; soft servo off. Every stiff move keeps
+    ! at least rc + SC_PRB_OUTERGAP / 2 from any sphere centre within Reach of nominal. The
+    ! limit: every line meets a sphere whose centre lies within Reach (< ContactRadius) of
+    ! nominal; less the depth a touch needs to be seen held, stated as Reach - 1 mm
+    ! (docs/api.md, scLocateSphere, "The limit").
     ! Soft servo is off on every exit path (normal, ERROR, UNDO).
     !
     ! Errors RAISEd to the caller (see docs/api.md):
     !   ERR_SC_NOCONTACT     a locating search reached rc - Reach without contact: the sphere
-    !                        is missing or further than Reach from nominal (backed out, stiff)
+    !                        is missing or beyond the limit (backed out, stiff)
     !   ERR_SC_EARLYCONTACT  held before rc + Reach (an obstacle, or the sphere further than
     !                        Reach towards the probe); or the five points do not lie on one
     !                        sphere of radius rc within SC_LOC_FITTOL (a touch met something
     !                        else); or a back-out ended more than FreeTol from its target
     !                        (stiffened slowly where it stands)
-    !   ERR_SC_BADARG        ContactRadius <= 0, Reach not in SC_LOC_STEP..ContactRadius
-    !                        (exclusive), FreeTol not in 0..SC_LOC_STEP (exclusive), Settle < 0,
-    !                        Softness outside 0..100, a speed <= 0 (before any motion)
+    !   ERR_SC_BADARG        ContactRadius <= 0, Reach < SC_LOC_STEP or >= ContactRadius,
+    !                        FreeTol <= 0 or >= SC_LOC_STEP, Settle < 0, Softness outside
+    !                        0..100, a speed <= 0 (before any motion)
     !   Errors of scFitSphere and of the motion instructions (ERR_COLL_STOP, ...) are passed
     !   on unchanged, with soft servo off.
 
