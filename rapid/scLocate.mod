@@ -1,9 +1,9 @@
 MODULE scLocate(SYSMODULE, NOSTEPIN)
     ! Copyright (c) 2026 the SphereCal contributors; MIT licence (LICENSE in the repository).
     !
-    ! SphereCal scLocate: find a sphere that stands up to Reach - 1 mm from its nominal place with a
-    ! few coarse touches under soft servo, so that ProbeSphere can then be taught at the
-    ! located centre. Needs scProbe (soft-servo helpers, scPrbTravel, its errors), SphereFit
+    ! SphereCal scLocate: find a sphere that stands up to Reach - 1 mm from its nominal place
+    ! with a few coarse touches under soft servo, so that ProbeSphere can then be taught at
+    ! the located centre. Needs scProbe (soft-servo helpers, scPrbTravel, its errors), SphereFit
     ! (scFitSphere) and LinAlgQR (ERR_SC_BADARG).
     !
     ! Public:
