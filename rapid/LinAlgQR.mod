@@ -22,6 +22,9 @@ MODULE LinAlgQR(SYSMODULE, NOSTEPIN)
     !                   after orthogonalisation < SC_LSQ_RANKTOL * its norm before.
     !   ERR_SC_BADARG   Rows/Cols not integers, out of range or larger than the arrays passed,
     !                   InvRtR smaller than 3x3 (checked before A and B are touched).
+    !   ERR_SC_REJECTED shared: the operator answered Cancel in an Apply dialog (TcpCalib's
+    !                   scTcpApply, WobjCalib's scWobjApply); declared here so that every
+    !                   module that asks has it with LinAlgQR alone.
 
     ! Capacity of scLsqSolve and scLsqSolve3 (rows) and of scLsqSolve (columns).
     CONST num SC_LSQ_MAXROWS := 100;
@@ -39,6 +42,7 @@ MODULE LinAlgQR(SYSMODULE, NOSTEPIN)
 
     VAR errnum ERR_SC_RANKDEF := -1;
     VAR errnum ERR_SC_BADARG := -1;
+    VAR errnum ERR_SC_REJECTED := -1;
 
     ! R of scLsqSolve (upper triangle), Q^T b, and the squared original column norms.
     ! Scratch of one scLsqSolve call (no state is kept between calls).
@@ -50,6 +54,7 @@ MODULE LinAlgQR(SYSMODULE, NOSTEPIN)
     PROC scLsqBookErrors()
         IF ERR_SC_RANKDEF = -1 BookErrNo ERR_SC_RANKDEF;
         IF ERR_SC_BADARG = -1 BookErrNo ERR_SC_BADARG;
+        IF ERR_SC_REJECTED = -1 BookErrNo ERR_SC_REJECTED;
     ENDPROC
 
     ! Coverage factor k2 of a least-squares fit with dof (>= 1) degrees of freedom: the

@@ -55,7 +55,8 @@ MODULE TcpCalib(SYSMODULE, NOSTEPIN)
     !   ERR_SC_EARLYCONTACT (scProbe) a back-out held on the way out; ProbeSphere's faults
     !   ERR_SC_TCPRESID   scTcpApply: Result.maxErr above MaxErr, or k2 * sigma above
     !                     MaxUncert on an axis (nothing shown or written)
-    !   ERR_SC_REJECTED   scTcpApply: the operator answered Cancel (nothing written)
+    !   ERR_SC_REJECTED   (LinAlgQR) scTcpApply: the operator answered Cancel (nothing
+    !                     written)
     !   Errors of the motion instructions and of the pendant are passed on unchanged, with
     !   soft servo off and (after a push) the probe backed out to the hover point.
 
@@ -82,7 +83,6 @@ MODULE TcpCalib(SYSMODULE, NOSTEPIN)
     VAR errnum ERR_SC_FEWPOSES := -1;
     VAR errnum ERR_SC_NOSEAT := -1;
     VAR errnum ERR_SC_TCPRESID := -1;
-    VAR errnum ERR_SC_REJECTED := -1;
 
     RECORD sctcpres
         ! probe ball centre in the flange (tool0) frame, mm
@@ -133,7 +133,6 @@ MODULE TcpCalib(SYSMODULE, NOSTEPIN)
         IF ERR_SC_FEWPOSES = -1 BookErrNo ERR_SC_FEWPOSES;
         IF ERR_SC_NOSEAT = -1 BookErrNo ERR_SC_NOSEAT;
         IF ERR_SC_TCPRESID = -1 BookErrNo ERR_SC_TCPRESID;
-        IF ERR_SC_REJECTED = -1 BookErrNo ERR_SC_REJECTED;
         scProbeBookErrors;
         scFitBookErrors;
     ENDPROC
