@@ -359,11 +359,13 @@ MODULE WobjCalib(SYSMODULE, NOSTEPIN)
         covW{2, 2} := m{1, 1} * m{3, 3} - m{1, 3} * m{1, 3};
         covW{2, 3} := m{1, 2} * m{1, 3} - m{1, 1} * m{2, 3};
         covW{3, 3} := m{1, 1} * m{2, 2} - m{1, 2} * m{1, 2};
+        covW{2, 1} := covW{1, 2};
+        covW{3, 1} := covW{1, 3};
+        covW{3, 2} := covW{2, 3};
         det := m{1, 1} * covW{1, 1} + m{1, 2} * covW{1, 2} + m{1, 3} * covW{1, 3};
         FOR i FROM 1 TO 3 DO
-            FOR j FROM i TO 3 DO
+            FOR j FROM 1 TO 3 DO
                 covW{i, j} := s2 * covW{i, j} / det;
-                covW{j, i} := covW{i, j};
             ENDFOR
         ENDFOR
     ENDPROC
@@ -433,7 +435,7 @@ MODULE WobjCalib(SYSMODULE, NOSTEPIN)
         UIMsgBox \Header:="Apply the corrected " + name + "? (mm, deg)",
             "Old " + PosText(Result.old.trans) \MsgLine2:="New " + PosText(Result.frame.trans)
             \MsgLine3:="Shift " + PosText(Result.shift) \MsgLine4:="|Shift| "
-            + NumToStr(Result.transMm, 3) + ", rot " + NumToStr(Result.rotDeg, 3) + ", "
+            + NumToStr(Result.transMm, 3) + " rot " + NumToStr(Result.rotDeg, 3) + ", "
             + NumToStr(Result.count, 0) + " spheres" \MsgLine5:=ErrText(Result)
             \Buttons:=btnOKCancel \Icon:=iconInfo \Result:=answer;
         IF answer <> resOK RAISE ERR_SC_REJECTED;

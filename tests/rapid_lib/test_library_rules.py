@@ -49,6 +49,7 @@ def test_the_files_parse_and_have_handlers_to_check():
         "SphereFit",
         "scProbe",
         "TcpCalib",
+        "WobjCalib",
         "FitSphereRW6",
     }
     assert sum(r.error is not None for r in ROUTINES) >= 5
@@ -101,6 +102,7 @@ def test_records_are_global_and_prefixed():
         "sctcpres",
         "sctcpargs",
         "sctcpsph",
+        "scwobjres",
     }
     assert not any(rec.local for rec in records)
 
