@@ -237,13 +237,16 @@ MODULE WobjCalib(SYSMODULE, NOSTEPIN)
     ENDPROC
 
     ! DefAccFrame's lists: uframe (default) one = oframe * nominal, two = measured (world);
-    ! oframe: one = nominal, two = uframe^-1 * measured.
+    ! oframe: one = nominal, two = uframe^-1 * measured (each a target with a unit rotation).
     LOCAL PROC PointLists(wobjdata WObj, pos Nominal{*}, pos Measured{*}, num n, bool oframe,
         INOUT robtarget one{*}, INOUT robtarget two{*})
         VAR pose back;
 
         back := PoseInv(WObj.uframe);
         FOR i FROM 1 TO n DO
+            ! only trans is read; a unit rotation keeps the targets valid (assumptions z11)
+            one{i} := [[0, 0, 0], [1, 0, 0, 0], [0, 0, 0, 0], [9E9, 9E9, 9E9, 9E9, 9E9, 9E9]];
+            two{i} := one{i};
             IF oframe THEN
                 one{i}.trans := Nominal{i};
                 two{i}.trans := PoseVect(back, Measured{i});

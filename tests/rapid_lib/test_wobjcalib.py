@@ -450,3 +450,76 @@ def test_apply_dialog_lines_stay_within_the_pendant_limit():
     text = WOBJCALIB.read_text(encoding="latin-1")
     (header,) = re.findall(r'\\Header:="([^"]*)" \+ name \+ "([^"]*)"', text)
     assert len(header[0] + "uframe" + header[1]) <= limit
+
+
+# ----------------------------------------------------------------------------- integrator
+
+FIXTURE = Path(__file__).resolve().parent / "wobj_integrator.mod"
+
+
+def run_fixture(answers=(), text: str | None = None):
+    ctrl = VirtualController(answers=answers)
+    sources = {str(p): p.read_text(encoding="latin-1") for p in LIBRARY}
+    sources[str(FIXTURE)] = FIXTURE.read_text(encoding="latin-1") if text is None else text
+    prog = ctrl.load_sources(sources, strict=True)
+    return ctrl, prog, prog.run("main")
+
+
+def fixture_truth() -> Frame:
+    turn = Rotation.from_rotvec(np.radians(0.3) * np.array([0.6, 0, 0.8])).as_matrix()
+    return Frame(turn, np.array([902.0, -301, 400.5]))
+
+
+def test_integrator_corrects_and_applies_on_ok():
+    ctrl, prog, how = run_fixture(["resOK"])
+    assert how == "end" and prog.get("lastError") == ""
+    uframe = pose_frame(prog.get("wFixture")[3])
+    assert np.abs(uframe.apply(CAD) - fixture_truth().apply(CAD)).max() < 1e-3
+    assert prog.get("wFixtureOld")[3][0] == [900.0, -300.0, 400.0]
+    assert ctrl.pendant.lines[-1] == "Program continues"
+
+
+def test_integrator_cancel_keeps_the_work_object():
+    ctrl, prog, how = run_fixture(["resCancel"])
+    assert how == "end" and prog.get("lastError") == "ERR_SC_REJECTED"
+    assert prog.get("wFixture")[3][0] == [900.0, -300.0, 400.0]
+    assert ctrl.pendant.lines[-2:] == ["Work object not changed", "Program continues"]
+
+
+def test_integrator_names_the_swapped_spheres():
+    text = FIXTURE.read_text(encoding="latin-1")
+    swapped = text.replace("[1121.9564", "[X").replace("[1100.9928", "[1121.9564")
+    swapped = swapped.replace("[X", "[1100.9928")
+    swapped = swapped.replace("-290.1729, 430.5327]", "Y").replace(
+        "-60.1027, 381.2554]", "-290.1729, 430.5327]"
+    )
+    swapped = swapped.replace("Y", "-60.1027, 381.2554]")
+    ctrl, prog, how = run_fixture(["resOK"], swapped)
+    assert how == "end" and prog.get("lastError") == "ERR_SC_MISMATCH"
+    first, second, _ = wobjcal.worst_pair(CAD, fixture_truth().apply(CAD)[[0, 2, 1, 3]])
+    assert {first, second} & {2, 3}
+    assert ctrl.pendant.lines[-2:] == [f"Check spheres {first} and {second}", "Program continues"]
+    assert ctrl.pendant.prompts == [] and prog.get("wFixture")[3][0] == [900.0, -300.0, 400.0]
+
+
+def test_integrator_residual_limit():
+    text = FIXTURE.read_text(encoding="latin-1").replace("[902, -301, 400.5]", "[902, -301, 401.1]")
+    ctrl, prog, how = run_fixture(["resOK"], text)
+    assert how == "end" and prog.get("lastError") == "ERR_SC_WOBJRESID"
+    assert ctrl.pendant.prompts == []
+
+
+def test_docs_example_is_the_fixture():
+    """docs/api.md shows wobj_integrator.mod verbatim, so the documented example runs."""
+    doc = (ROOT / "docs" / "api.md").read_text(encoding="utf-8")
+    section = doc.split("## WobjCalib (WobjCalib.mod)", 1)[1].split("\n## ", 1)[0]
+    blocks = re.findall(r"```\n(MODULE .*?ENDMODULE\n)```", section, re.S)
+    assert blocks and blocks[-1] == FIXTURE.read_text(encoding="latin-1")
+
+
+def test_docs_dialog_is_the_fixture_s():
+    """The dialog docs/api.md shows (scWobjApply) is what the fixture's run puts up."""
+    ctrl, _, _ = run_fixture(["resOK"])
+    doc = (ROOT / "docs" / "api.md").read_text(encoding="utf-8")
+    (block,) = re.findall(r"```\nApply the corrected uframe\? \(mm, deg\)\n(.*?)```", doc, re.S)
+    assert ctrl.pendant.prompts == [" / ".join(block.strip().split("\n"))]
