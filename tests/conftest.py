@@ -10,6 +10,8 @@ Test modules import the helpers relatively (``from .conftest import rz``, deeper
 from __future__ import annotations
 
 import os
+import re
+from pathlib import Path
 
 import numpy as np
 from hypothesis import settings
@@ -47,3 +49,12 @@ def tcp_gains(rotations: np.ndarray) -> np.ndarray:
     """sqrt of the TCP diagonal of ``(A^T A)^-1`` (numpy's inv): mm of TCP per mm of scatter."""
     a = pivot_matrix(rotations)
     return np.sqrt(np.diag(np.linalg.inv(a.T @ a))[:3])
+
+
+def api_example(section: str) -> str:
+    """The last RAPID module shown in docs/api.md's section ``section`` (its heading text)."""
+    doc = (Path(__file__).resolve().parents[1] / "docs" / "api.md").read_text(encoding="utf-8")
+    text = doc.split(f"## {section}\n", 1)[1].split("\n## ", 1)[0]
+    blocks = re.findall(r"```\n(MODULE .*?ENDMODULE\n)```", text, re.S)
+    assert blocks, section
+    return blocks[-1]

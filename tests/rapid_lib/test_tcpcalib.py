@@ -10,7 +10,6 @@ fault must end in its booked error with soft servo off and the tooldata unchange
 from __future__ import annotations
 
 import dataclasses
-import re
 from pathlib import Path
 
 import numpy as np
@@ -21,6 +20,8 @@ from spherecal.probing import WOBJ0
 from spherecal.rapid.controller import VirtualController
 from spherecal.rapid.errors import RapidError
 from spherecal.rapid.values import copy_value
+
+from ..conftest import api_example
 
 ROOT = Path(__file__).resolve().parents[2]
 LIBRARY = [
@@ -572,10 +573,7 @@ def test_integrator_residual_limit():
 
 def test_docs_example_is_the_fixture():
     """docs/api.md shows tcp_integrator.mod verbatim, so the documented example runs."""
-    doc = (ROOT / "docs" / "api.md").read_text(encoding="utf-8")
-    section = doc.split("## TcpCalib (TcpCalib.mod)", 1)[1].split("\n## ", 1)[0]
-    blocks = re.findall(r"```\n(MODULE .*?ENDMODULE\n)```", section, re.S)
-    assert blocks and blocks[-1] == FIXTURE.read_text(encoding="latin-1")
+    assert api_example("TcpCalib (TcpCalib.mod)") == FIXTURE.read_text(encoding="latin-1")
 
 
 # ----------------------------------------------------------------------------- sphere faults

@@ -24,6 +24,8 @@ from spherecal.rapid.controller import VirtualController
 from spherecal.rapid.errors import RapidError
 from spherecal.wobjcal import frame_pose, pose_frame, rotation_deg
 
+from ..conftest import api_example
+
 ROOT = Path(__file__).resolve().parents[2]
 LIBRARY = [ROOT / "rapid" / f for f in ("LinAlgQR.mod", "WobjCalib.mod")]
 WOBJCALIB = LIBRARY[1]
@@ -511,10 +513,7 @@ def test_integrator_residual_limit():
 
 def test_docs_example_is_the_fixture():
     """docs/api.md shows wobj_integrator.mod verbatim, so the documented example runs."""
-    doc = (ROOT / "docs" / "api.md").read_text(encoding="utf-8")
-    section = doc.split("## WobjCalib (WobjCalib.mod)", 1)[1].split("\n## ", 1)[0]
-    blocks = re.findall(r"```\n(MODULE .*?ENDMODULE\n)```", section, re.S)
-    assert blocks and blocks[-1] == FIXTURE.read_text(encoding="latin-1")
+    assert api_example("WobjCalib (WobjCalib.mod)") == FIXTURE.read_text(encoding="latin-1")
 
 
 def test_docs_dialog_is_the_fixture_s():
