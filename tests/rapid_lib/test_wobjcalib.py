@@ -118,7 +118,7 @@ def correct(prog, nominal=CAD, measured=None, n=None, **options) -> list:
     return prog.get("res")
 
 
-def assert_matches(res: list, ref: wobjcal.Correction, pos_tol: float = 2e-3) -> None:
+def assert_matches(res: list, ref: wobjcal.Correction, pos_tol: float = 5e-4) -> None:
     """RAPID's Result against the float64 reference, within float32 rounding at 1000 mm."""
     frame = pose_frame(res[0])
     assert np.abs(frame.apply(CAD) - ref.frame.apply(CAD)).max() < pos_tol
@@ -128,8 +128,8 @@ def assert_matches(res: list, ref: wobjcal.Correction, pos_tol: float = 2e-3) ->
     assert res[4] == pytest.approx(ref.rot_deg, abs=2e-4)
     assert res[5] == pytest.approx(ref.max_err, abs=pos_tol)
     assert res[6] == pytest.approx(ref.mean_err, abs=pos_tol)
-    assert res[8] == pytest.approx(ref.u95_pos, rel=2e-3)
-    assert res[9] == pytest.approx(ref.u95_rot, rel=2e-3)
+    assert res[8] == pytest.approx(ref.u95_pos, rel=1e-5)
+    assert res[9] == pytest.approx(ref.u95_rot, rel=1e-5)
     assert res[10] == ref.count and res[11] == ref.oframe
 
 
@@ -174,8 +174,16 @@ def test_parity_with_the_numpy_reference(seed: int, n: int, noise: float, oframe
     measured = measured_of(displace, noise, seed, cad)
     sigma = rng.uniform(0.005, 0.05, (n, 3))
     common = rng.uniform(0.0, 0.03, 3)
+    wide = {"max_err": 1.0, "mean_err": 1.0}  # parity, not the tolerances, is tested here
     ref = wobjcal.correct(
-        cad, measured, UFRAME, OFRAME, sigma=sigma, common_sigma=common, correct_oframe=oframe
+        cad,
+        measured,
+        UFRAME,
+        OFRAME,
+        sigma=sigma,
+        common_sigma=common,
+        correct_oframe=oframe,
+        **wide,
     )
     _, prog = harness()
     prog.call(
@@ -186,15 +194,20 @@ def test_parity_with_the_numpy_reference(seed: int, n: int, noise: float, oframe
         Sigma=rows(sigma),
         CommonSigma=list(map(float, common)),
         OFrame=oframe,
+        MaxErr=1.0,
+        MeanErr=1.0,
     )
     res = prog.get("res")
     frame = pose_frame(res[0])
-    assert np.abs(frame.apply(cad) - ref.frame.apply(cad)).max() < 2e-3
-    assert res[5] == pytest.approx(ref.max_err, abs=2e-3)
-    assert res[7] == ref.max_index or abs(res[5] - ref.max_err) < 2e-3
-    assert res[8] == pytest.approx(ref.u95_pos, rel=2e-3)
-    assert res[9] == pytest.approx(ref.u95_rot, rel=2e-3)
-    assert res[3] == pytest.approx(ref.trans_mm, abs=2e-3)
+    assert np.abs(frame.apply(cad) - ref.frame.apply(cad)).max() < 5e-4
+    assert res[5] == pytest.approx(ref.max_err, abs=5e-4)
+    # the sphere RAPID names has the largest residual up to rounding (ties may differ)
+    one, two = (cad, UFRAME.inverse().apply(measured)) if oframe else (OFRAME.apply(cad), measured)
+    dist = np.linalg.norm(ref.frame.apply(one) - two, axis=1)
+    assert dist[int(res[7]) - 1] > ref.max_err - 5e-4
+    assert res[8] == pytest.approx(ref.u95_pos, rel=1e-5)
+    assert res[9] == pytest.approx(ref.u95_rot, rel=1e-5)
+    assert res[3] == pytest.approx(ref.trans_mm, abs=5e-4)
 
 
 def test_without_sigma_the_bounds_are_unknown():
