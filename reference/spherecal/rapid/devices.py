@@ -166,11 +166,26 @@ class Files:
         path = self.resolve(obj, file)
         if mode == "r" and not path.is_file():
             raise rapid_error("ERR_FILEOPEN", f"'{obj}{file or ''}' does not exist")
+        if not path.parent.is_dir():  # a controller makes no directory for Open (MakeDir does)
+            raise rapid_error("ERR_FILEOPEN", f"'{obj}{file or ''}': no such directory")
         try:
-            path.parent.mkdir(parents=True, exist_ok=True)
             return FileDevice(path, mode)
         except OSError as exc:
             raise rapid_error("ERR_FILEOPEN", exc.strerror) from None
+
+    def kind(self, path: str) -> str | None:
+        """What ``path`` names: "directory", "file", or None when nothing is there."""
+        found = self.resolve(path, None)
+        return "directory" if found.is_dir() else "file" if found.exists() else None
+
+    def make_dir(self, path: str) -> None:
+        """MakeDir: one new directory; its parent must exist, the name must be free."""
+        found = self.resolve(path, None)
+        if found.exists():
+            raise rapid_error("ERR_FILEEXIST", f"'{path}' exists already")
+        if not found.parent.is_dir():
+            raise rapid_error("ERR_FILEACC", f"'{path}': no such parent directory")
+        found.mkdir()
 
     def _device(self, dev: Any, reading: bool) -> FileDevice:
         if not isinstance(dev, FileDevice) or dev.handle is None:

@@ -1,4 +1,5 @@
-"""File built-ins on the controller's HOME: disk: Open, Write, Close, ReadStr, ReadNum."""
+"""File built-ins on the controller's HOME: disk: Open, Write, Close, ReadStr, ReadNum, IsFile,
+MakeDir."""
 
 from __future__ import annotations
 
@@ -73,3 +74,23 @@ def _readnum(ctx: BuiltinContext, dev: Any, delim: Any, time: Any) -> float:
     if value is None:
         raise rapid_error("ERR_RCVDATA", f"'{text}' is not a number")
     return value
+
+
+@builtin(
+    "FUNC bool IsFile(string Path \\switch Directory | switch Fifo | switch RegFile "
+    "| switch BlockSpecial | switch CharSpecial)"
+)
+def _isfile(
+    ctx: BuiltinContext, path: str, directory: Any, fifo: Any, reg: Any, block: Any, char: Any
+) -> bool:
+    kind = ctx.ctrl.files.kind(path)
+    if not (directory or fifo or reg or block or char):
+        return kind is not None  # no type given: only whether it exists
+    if kind is None:  # a type asked of nothing (assumptions l)
+        raise rapid_error("ERR_FILEACC", f"'{path}' does not exist")
+    return bool(directory) and kind == "directory" or bool(reg) and kind == "file"
+
+
+@builtin("PROC MakeDir(string Path)")
+def _makedir(ctx: BuiltinContext, path: str) -> None:
+    ctx.ctrl.files.make_dir(path)
