@@ -64,7 +64,10 @@ def sandbox(tmp_path: Path) -> tuple[Path, Path]:
 def test_write_then_read_inside_home(run_main: Runner, sandbox: tuple[Path, Path]) -> None:
     home, _ = sandbox
     outcome = run_main(
-        WRITE.format(path="HOME:/sub/out.txt") + "\n" + READ.format(path="HOME:sub/out.txt"),
+        'MakeDir "HOME:/sub";\n'
+        + WRITE.format(path="HOME:/sub/out.txt")
+        + "\n"
+        + READ.format(path="HOME:sub/out.txt"),
         FILE_DECLS,
         home=home,
     )
