@@ -59,8 +59,6 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
     CONST num SC_FLOW_LIFT := 50;
     ! Default \LogDir: the log directory under HOME:.
     CONST string SC_FLOW_LOGDIR := "SphereCal";
-    ! Most reference spheres: DefAccFrame takes at most 10 points.
-    LOCAL CONST num MAXSPHERES := 10;
     ! Default \ContactRadius: ProbeSphere's (10 mm sphere + 5 mm probe).
     LOCAL CONST num DEFAULT_RC := 15;
     ! Longest \LogDir, characters: the file name must stay under 80 characters.
@@ -125,7 +123,6 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
         IF ERR_SC_VERIFY = -1 BookErrNo ERR_SC_VERIFY;
         scTcpBookErrors;
         scWobjBookErrors;
-        scLocBookErrors;
     ENDPROC
 
     ! The whole calibration (docs/api.md, scCalibrate): Nominal{1..Count} the CAD centres of
@@ -272,8 +269,8 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
         scflowargs arg, VAR iodev Log, pos SigmaTcp, INOUT string Phase, INOUT scflowres Res
         \VAR signaldi Contact \num Settle \num MaxErr \num MeanErr \switch OFrame
         \INOUT scsphfit Fits{*})
-        VAR pos measured{MAXSPHERES};
-        VAR pos sigma{MAXSPHERES};
+        VAR pos measured{SC_WOBJ_MAXPTS};
+        VAR pos sigma{SC_WOBJ_MAXPTS};
         VAR scsphfit fit;
         VAR robtarget pRef;
         VAR string label;
@@ -313,11 +310,10 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
         LogPos Log, "sphere," + Tag + ",expected", pRef.trans + arg.rc * ToolZ(pRef.rot);
         Transfer InWorld(WObj, pRef), arg.zTravel;
         TPWrite Label + ": locating";
-        scLocateSphere flowTool, WObj, pRef, posCentre \ContactRadius:=arg.rc \Settle?Settle;
+        scLocateSphere flowTool, WObj, pRef, posCentre \ContactRadius:=arg.rc \Settle?Settle
+            \Located:=pFine;
         LogPos Log, "sphere," + Tag + ",located", posCentre;
         TPWrite Label + ": probing";
-        pFine := pRef;
-        pFine.trans := posCentre - arg.rc * ToolZ(pRef.rot);
         Probe WObj, pFine, arg, points \Contact?Contact \Settle?Settle;
         FOR j FROM 1 TO arg.points DO
             LogPos Log, "point," + Tag + "," + NumToStr(j, 0), points{j};
@@ -598,6 +594,7 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
 
     ! ErrName continued: WobjCalib's errors and the system errors of motion and pendant.
     LOCAL FUNC string WobjErrName(errnum Err)
+        IF Err = ERR_SC_FEWSPHERES RETURN "ERR_SC_FEWSPHERES";
         IF Err = ERR_SC_COLLINEAR RETURN "ERR_SC_COLLINEAR";
         IF Err = ERR_SC_MISMATCH RETURN "ERR_SC_MISMATCH";
         IF Err = ERR_SC_FRAMECHECK RETURN "ERR_SC_FRAMECHECK";
