@@ -46,11 +46,11 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
 
     ! The library's version (pyproject.toml's; tests/rapid_lib/test_flow.py keeps them equal).
     CONST string SC_VERSION := "0.1.0";
-    ! Default \MaxVerify, mm: the goal after the correction (0.1 mm at the program's targets,
-    ! issue 10) plus the verification sphere's own probing error (docs/api.md, scCalibrate).
-    CONST num SC_FLOW_MAXVERIFY := 0.2;
-    ! Default \Points: touches per sphere.
-    CONST num SC_FLOW_POINTS := 10;
+    ! Default \MaxVerify, mm: the correction's goal at the program's targets (0.1 mm) plus the
+    ! 95 % spread of one probed centre (0.21 mm; docs/api.md, scCalibrate, Verification).
+    CONST num SC_FLOW_MAXVERIFY := 0.3;
+    ! Default \Points: touches per sphere (docs/probing.md measures the modes with 8).
+    CONST num SC_FLOW_POINTS := 8;
     ! Poses of the TCP calibration, and the largest TCP residual scTcpApply accepts, mm.
     CONST num SC_FLOW_TCPPOSES := 12;
     CONST num SC_FLOW_TCPMAXERR := 0.3;
@@ -174,6 +174,7 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
             \Settle?Settle \MaxErr?MaxErr \MeanErr?MeanErr \OFrame?OFrame \Fits?Fits;
         phase := "verification";
         Verify WObj, Teach, arg, log, res \Contact?Contact \Settle?Settle;
+        Lift arg.zTravel;
         phase := "acceptance";
         ClkStop clk;
         scWobjApply res.wobj, WObj, WObjBackup;
@@ -240,8 +241,9 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
 
         TPWrite "TCP calibration";
         Transfer TcpStart, arg.zTravel;
-        MoveL TcpStart, TRAVEL, fine, flowTool \WObj:=wobj0;
         IF Present(TcpCup) THEN
+            ! Start lies in free air above the seat; the sphere method starts above Reference
+            MoveL TcpStart, TRAVEL, fine, flowTool \WObj:=wobj0;
             scTcpCalibCup flowTool, TcpStart, SC_FLOW_TCPPOSES, tcpRes \Settle?Settle;
         ELSE
             scTcpCalibSphere flowTool, TcpStart, SC_FLOW_TCPPOSES, tcpRes
@@ -358,17 +360,24 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
         IF Res.verifyErr > arg.maxVerify RAISE ERR_SC_VERIFY;
     ENDPROC
 
-    ! Stiff, with flowTool in wobj0: straight up or down to the travel plane zTravel, along it
-    ! to above pTo (turning into its orientation), where the next step goes straight down.
+    ! Stiff, with flowTool in wobj0: straight up or down to the travel plane zTravel (Lift),
+    ! along it to above pTo (turning into its orientation), where the next step goes down.
     LOCAL PROC Transfer(robtarget pTo, num zTravel)
         VAR robtarget pVia;
 
-        pVia := CRobT(\Tool:=flowTool \WObj:=wobj0);
-        pVia.trans.z := zTravel;
-        MoveL pVia, TRAVEL, fine, flowTool \WObj:=wobj0;
+        Lift zTravel;
         pVia := pTo;
         pVia.trans.z := zTravel;
         MoveL pVia, TRAVEL, fine, flowTool \WObj:=wobj0;
+    ENDPROC
+
+    ! Stiff, straight up or down from where the robot stands to the travel plane zTravel.
+    LOCAL PROC Lift(num zTravel)
+        VAR robtarget pUp;
+
+        pUp := CRobT(\Tool:=flowTool \WObj:=wobj0);
+        pUp.trans.z := zTravel;
+        MoveL pUp, TRAVEL, fine, flowTool \WObj:=wobj0;
     ENDPROC
 
     ! ProbeSphere's Reference in WObj for a sphere centred at posCentre (WObj): the probe

@@ -30,6 +30,7 @@ from spherecal.rapid.controller import VirtualController
 from spherecal.rapid.errors import RapidError
 from spherecal.rapid.parser import parse_module
 from spherecal.rapid.values import copy_value
+from spherecal.rapidlib import rapid_num
 from spherecal.tcpcal import above, teach
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -42,7 +43,10 @@ PENDANT_ROW = 40
 #: Largest fixture error after the correction, mm: a regression limit (about 0.17 mm measured,
 #: the probing's bias in the thesis cell; the goal of issue 10 is the benchmark's, not this).
 LIMIT = 0.3
-LOG_LINE = 79  # a Write string holds at most 80 characters, the newline is not one of them
+LOG_LINE = 79
+POINTS = rapid_num(
+    "scFlow.mod", "SC_FLOW_POINTS"
+)  # a Write string holds at most 80 characters, the newline is not one of them
 
 HARNESS = """MODULE FlowHarness
     PERS tooldata tProbe := {tool};
@@ -277,7 +281,7 @@ def test_the_fits_are_the_spheres(zero_force_run):
     fits = flow.prog.get("fits")
     for fit, sphere in zip(fits[:4], flow.scen.spheres[:4], strict=True):
         assert np.linalg.norm(np.subtract(fit[0], sphere.centre)) < LIMIT
-        assert fit[8] == 10  # points
+        assert fit[8] == POINTS
 
 
 def test_the_pendant_shows_progress_and_the_summary(zero_force_run):
@@ -331,7 +335,7 @@ def test_the_log_holds_what_an_integrator_needs(zero_force_run):
     fits = flow.prog.get("fits")
     for i, tag in enumerate(("S1", "S2", "S3", "S4", "V")):
         points = np.array([[float(v) for v in r[3:]] for r in rows if r[:2] == ["point", tag]])
-        assert len(points) == 10
+        assert len(points) == POINTS
         centre = np.array(next(r[3:] for r in rows if r[:3] == ["fit", tag, "centre"]), float)
         radius = float(next(r[3] for r in rows if r[:3] == ["fit", tag, "radius"]))
         resid = [float(r[3]) for r in rows if r[:2] == ["resid", tag]]
@@ -505,3 +509,22 @@ def sc_version() -> str:
 def test_sc_version_is_the_package_version():
     with (ROOT / "pyproject.toml").open("rb") as f:
         assert sc_version() == tomllib.load(f)["project"]["version"]
+
+
+def test_tcp_calibration_on_a_sphere_and_verification_on_sphere_1():
+    """Without \\TcpCup the TCP comes from scTcpCalibSphere at TcpStart (taught on the true
+    sphere 1); without \\VerifyAt the verification probes sphere 1 again, in the corrected
+    work object."""
+    scen = fixture_scenario()
+    flow = Flow(scen, tool=cad_tooldata(scen))
+    rc = scen.probe.radius + scen.spheres[0].radius
+    start = teach(flow.ctrl, flow.tool, above(scen.spheres[0].centre, rc))
+    res = flow.run(TcpStart=start, VerifyAt=None)
+    assert res[0] and np.linalg.norm(np.subtract(res[1], scen.probe.true_tcp.pos)) < 0.2
+    rows = flow.log_rows()
+    assert ["args", "tcp", "sphere"] in rows
+    assert (
+        next(r for r in rows if r[:2] == ["nominal", "V"])[2:]
+        == next(r for r in rows if r[:2] == ["nominal", "S1"])[2:]
+    )
+    assert res[6] < 0.3 and flow.prog.get("tProbe")[1][0] == res[1]
