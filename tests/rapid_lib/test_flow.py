@@ -303,9 +303,12 @@ def test_the_pendant_shows_progress_and_the_summary(zero_force_run):
 
 
 def test_the_log_holds_what_an_integrator_needs(zero_force_run):
+    """``pytest -s`` prints the head and tail that docs/log-format.md shows."""
     flow, res = zero_force_run
     rows = flow.log_rows()
     text = (flow.home / "SphereCal" / "SC_20260101_080000.csv").read_text(encoding="latin-1")
+    lines = text.splitlines()
+    print("\n" + "\n".join(lines[:22] + ["..."] + lines[-8:]))
     assert all(len(line) <= LOG_LINE for line in text.splitlines())
     assert rows[0] == ["log", "SphereCal", sc_version(), "1"]
     assert rows[1] == ["date", "2026-01-01", "08:00:00"]
