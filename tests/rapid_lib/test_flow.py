@@ -285,8 +285,10 @@ def test_the_fits_are_the_spheres(zero_force_run):
 
 
 def test_the_pendant_shows_progress_and_the_summary(zero_force_run):
+    """``pytest -s`` prints the flow's own lines, which docs/api.md shows."""
     flow, res = zero_force_run
     lines = flow.ctrl.pendant.lines
+    print("\n" + "\n".join(line for line in lines if not line.startswith(("Point", "Locating"))))
     assert all(len(line) <= PENDANT_ROW for line in lines)
     for step in ("locating", "probing"):
         assert [f"Sphere {i} of 4: {step}" for i in range(1, 5)] == [
