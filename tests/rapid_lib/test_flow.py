@@ -1,10 +1,12 @@
 """rapid/scFlow.mod in the virtual cell: scCalibrate from start to end, its log, its failures.
 
-The cell is the thesis preset with a fixture of four reference spheres and one verification
-sphere, displaced from its CAD place by a few mm and a fraction of a degree: the cell knows
-where the fixture truly is, the program only its CAD frame (``uframe``) and the spheres' CAD
-centres in it. Every failure of issue 10 section 6 must end in its booked error, with Tool,
-WObj and their backups unchanged, soft servo off and the log closed on its error line.
+The cell is the default scenario fixture-irb1600id: the thesis robot with kinematic errors
+(0.6 mm absolute error at the spheres), and a fixture of four reference spheres and one
+verification sphere, displaced from its CAD place by 3 mm and 0.3 deg. The program knows the
+fixture's CAD work object and the spheres' CAD centres in it; the cell knows the truth: the
+effective uframe (spherecal.cell.truth) that the corrected one is compared with. Every failure
+of issue 10 section 6 must end in its booked error, with Tool, WObj and their backups
+unchanged, soft servo off and the log closed on its error line.
 """
 
 from __future__ import annotations
@@ -17,14 +19,17 @@ from typing import Any
 
 import numpy as np
 import pytest
+from spherecal.cell import truth
 from spherecal.cell.scenario import (
+    PoseData,
     Scenario,
-    SphereData,
     cad_tooldata,
+    fixture_cad_points,
     load_scenario,
     nominal_tooldata,
 )
 from spherecal.cell.transforms import matrix_to_quat, quat_to_matrix, rot_axis
+from spherecal.frames import Frame
 from spherecal.rapid import ast as A
 from spherecal.rapid.controller import VirtualController
 from spherecal.rapid.errors import RapidError
@@ -36,17 +41,21 @@ from spherecal.tcpcal import above, teach
 ROOT = Path(__file__).resolve().parents[2]
 MODULES = ("LinAlgQR", "SphereFit", "scProbe", "TcpCalib", "scLocate", "WobjCalib", "scFlow")
 LIBRARY = [ROOT / "rapid" / f"{m}.mod" for m in MODULES]
-THESIS = load_scenario("thesis-irb1600id")
+SCENARIO = load_scenario("fixture-irb1600id")
+FIXTURE = SCENARIO.fixture
+REFERENCE = [s for s in FIXTURE.spheres if s.role == "reference"]
+(VERIFY,) = [s for s in FIXTURE.spheres if s.role == "verify"]
+NOMINAL = [list(map(float, s.at)) for s in REFERENCE]
+VERIFY_AT = list(map(float, VERIFY.at))
 PERS_NAMES = ("tProbe", "tProbeOld", "wFix", "wFixOld")
-#: The last line of the pendant summary starts so; every row at most 40 characters.
-PENDANT_ROW = 40
-#: Largest fixture error after the correction, mm: a regression limit (about 0.17 mm measured,
-#: the probing's bias in the thesis cell; the goal of issue 10 is the benchmark's, not this).
+PENDANT_ROW = 40  # the longest row the flow writes (docs/rapid-assumptions.md, k)
+LOG_LINE = 79  # a Write string holds at most 80 characters, the newline is not one of them
+POINTS = rapid_num("scFlow.mod", "SC_FLOW_POINTS")
+#: Largest fixture error after the correction, mm: a regression limit (0.05-0.17 mm measured;
+#: the goal of issue 10, 0.05 mm, is the benchmark's to measure, not this test's).
 LIMIT = 0.3
-LOG_LINE = 79
-POINTS = rapid_num(
-    "scFlow.mod", "SC_FLOW_POINTS"
-)  # a Write string holds at most 80 characters, the newline is not one of them
+#: Largest distance of a calibrated TCP from the physical one, mm (regression limit).
+TCP_LIMIT = 0.4
 
 HARNESS = """MODULE FlowHarness
     PERS tooldata tProbe := {tool};
@@ -75,89 +84,44 @@ ENDMODULE
 """
 
 
-def rz(deg: float) -> np.ndarray:
-    return rot_axis(2, np.radians(deg))[:3, :3]
+def frame_of(p: PoseData | list[Any]) -> Frame:
+    """A Frame from a PoseData or a RAPID pose value [[x, y, z], [q1, q2, q3, q4]]."""
+    pos, quat = (p.pos, p.quat) if isinstance(p, PoseData) else p
+    return Frame(quat_to_matrix(np.array(quat, dtype=float)), np.array(pos, dtype=float))
 
 
-def tilt(axis: list[float], deg: float) -> np.ndarray:
-    """Rotation by deg about the unit axis (Rodrigues)."""
-    k = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
-    kx = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
-    a = np.radians(deg)
-    return np.eye(3) + np.sin(a) * kx + (1 - np.cos(a)) * kx @ kx
+def pose_value(p: PoseData) -> list[list[float]]:
+    return [list(map(float, p.pos)), list(map(float, p.quat))]
 
 
-@dataclasses.dataclass(frozen=True)
-class Fixture:
-    """The fixture: CAD uframe (origin, rotation), the true one, the CAD sphere centres in the
-    object frame (oframe identity): reference spheres first, the verification sphere last."""
-
-    cad: tuple[np.ndarray, np.ndarray]
-    actual: tuple[np.ndarray, np.ndarray]
-    at: tuple[np.ndarray, ...]
-
-    def world(self, frame: tuple[np.ndarray, np.ndarray], p: np.ndarray) -> np.ndarray:
-        return frame[1] @ p + frame[0]
-
-    @property
-    def nominal(self) -> list[list[float]]:
-        return [list(map(float, p)) for p in self.at[:-1]]
-
-    @property
-    def verify_at(self) -> list[float]:
-        return list(map(float, self.at[-1]))
-
-    def wobj(self) -> list[Any]:
-        origin, rot = self.cad
-        pose = [list(map(float, origin)), list(map(float, matrix_to_quat(rot)))]
-        return [False, True, "", pose, [[0.0] * 3, [1.0, 0.0, 0.0, 0.0]]]
-
-    def error_mm(self, frame: list[Any]) -> float:
-        """Largest distance over the fixture's spheres between where ``frame`` (a uframe
-        pose) puts them and where they are."""
-        f = (np.array(frame[0]), quat_to_matrix(np.array(frame[1])))
-        return max(
-            float(np.linalg.norm(self.world(f, p) - self.world(self.actual, p))) for p in self.at
-        )
+WOBJ = [False, True, "", pose_value(FIXTURE.uframe), pose_value(FIXTURE.oframe)]
 
 
-# CAD: the fixture frame 10 deg about z, its spheres 90-120 mm above it; the true fixture
-# 3.5 mm and 0.3 deg away about a tilted axis (issue 10: "a few mm and a fraction of a degree")
-CAD = (np.array([-50.0, 700.0, 200.0]), rz(10.0))
-AT = tuple(
-    np.array(p)
-    for p in ([50.0, 80, 100], [160, -20, 120], [-60, -50, 90], [-20, 210, 110], [150, 180, 100])
-)
-SHIFT = np.array([2.8, -1.6, 1.3])
-FIXTURE = Fixture(CAD, (CAD[0] + SHIFT, tilt([0.3, 0.2, 1.0], 0.3) @ CAD[1]), AT)
-
-
-def fixture_scenario(
-    fixture: Fixture = FIXTURE,
-    moved: dict[int, np.ndarray] | None = None,
-    missing: int | None = None,
-) -> Scenario:
-    """The thesis cell with the fixture's spheres (radius 10 on 4 mm posts) at their true
-    places; ``moved``: sphere index -> an extra offset of that sphere alone (mm); ``missing``:
-    a sphere index left out."""
+def cell_with(moved: dict[str, list[float]] | None = None, missing: str | None = None) -> Scenario:
+    """The default scenario with a sphere left out (``missing``, its name) or spheres moved
+    on their own (``moved``: name -> offset, mm) from where the fixture puts them."""
     moved = moved or {}
-    spheres = []
-    for i, p in enumerate(fixture.at):
-        if i == missing:
-            continue
-        true = fixture.world(fixture.actual, p) + moved.get(i, 0.0)
-        name = "V" if i == len(fixture.at) - 1 else f"S{i + 1}"
-        spheres.append(
-            SphereData(
-                name=name,
-                centre=tuple(map(float, true)),
-                nominal_centre=tuple(map(float, fixture.world(fixture.cad, p))),
-                radius=10.0,
-                post_radius=4.0,
-                post_length=300.0,
-            )
-        )
-    return dataclasses.replace(THESIS, spheres=tuple(spheres))
+    spheres = tuple(
+        dataclasses.replace(s, centre=tuple(np.add(s.centre, moved.get(s.name, 0.0))))
+        for s in SCENARIO.spheres
+        if s.name != missing
+    )
+    return dataclasses.replace(SCENARIO, spheres=spheres)
+
+
+def object_error_mm(object_frame: Frame, orient: list[float], tool_pos: list[float]) -> float:
+    """Largest distance over the fixture's spheres between where ``object_frame`` (uframe *
+    oframe) puts their CAD centres and where the effective truth has them, for a program
+    that probed with the TCP ``tool_pos`` in the orientation ``orient``."""
+    at = np.array([s.at for s in FIXTURE.spheres], dtype=float)
+    cad = fixture_cad_points(FIXTURE)  # oframe * at, in the uframe
+    effective = truth.effective_uframe(SCENARIO, orient, tool_pos)
+    return float(np.linalg.norm(object_frame.apply(at) - effective.apply(cad), axis=1).max())
+
+
+def uframe_error_mm(uframe: list[Any], orient: list[float], tool_pos: list[float]) -> float:
+    """object_error_mm of a corrected uframe (the CAD oframe kept)."""
+    return object_error_mm(frame_of(FIXTURE.oframe).then(frame_of(uframe)), orient, tool_pos)
 
 
 def rapid_text(value: Any) -> str:
@@ -176,48 +140,47 @@ def data_text(value: list[Any]) -> str:
 
 
 class Flow:
-    """A controller with the library and the harness loaded; the fixture's CAD work object in
-    PERS wFix, the program's tool in PERS tProbe."""
+    """A controller with the library and the harness loaded: the fixture's CAD work object in
+    PERS wFix, the program's tool in PERS tProbe, Teach taught above the first sphere."""
 
     def __init__(
         self,
-        scen: Scenario,
-        answers=("resOK", "resOK"),
+        scen: Scenario = SCENARIO,
+        answers: tuple[str, ...] = ("resOK", "resOK"),
         seed: int = 1,
         tool: list[Any] | None = None,
-        fixture: Fixture = FIXTURE,
     ) -> None:
         self.scen = scen
-        self.fixture = fixture
         self.ctrl = VirtualController(scenario=scen, seed=seed, answers=answers)
         self.home = self.ctrl.files.home
         self.tool = nominal_tooldata(scen) if tool is None else tool
         sources = {str(p): p.read_text(encoding="latin-1") for p in LIBRARY}
-        sources["harness.mod"] = HARNESS.format(
-            tool=data_text(self.tool), wobj=data_text(fixture.wobj())
-        )
+        sources["harness.mod"] = HARNESS.format(tool=data_text(self.tool), wobj=data_text(WOBJ))
         self.prog = self.ctrl.load_sources(sources, strict=True)
         self.before = {name: copy_value(self.prog.get(name)) for name in PERS_NAMES}
         self.devices: list[Any] = []
         opened = self.ctrl.files.open
 
-        def watch(obj, file, mode):
+        def watch(obj: str, file: str | None, mode: str) -> Any:
             dev = opened(obj, file, mode)
             self.devices.append(dev)
             return dev
 
-        self.ctrl.files.open = watch
-        self.teach = teach(self.ctrl, self.tool, above(scen.spheres[0].nominal_centre, 60.0))
+        self.ctrl.files.open = watch  # type: ignore[method-assign]
+        first = next(s for s in scen.spheres if s.name == REFERENCE[0].name)
+        self.teach = teach(self.ctrl, self.tool, above(first.nominal_centre, 60.0))
 
-    def run(
-        self, count: int = 4, nominal: list[list[float]] | None = None, **options: Any
-    ) -> list[Any]:
-        options.setdefault("VerifyAt", self.fixture.verify_at)
+    def run(self, count: int = 4, nominal: list[list[float]] | None = None, **options: Any):
+        options.setdefault("VerifyAt", VERIFY_AT)
         options.setdefault("Settle", self.scen.motion.probe_settle)
-        nominal = self.fixture.nominal if nominal is None else nominal
+        nominal = NOMINAL if nominal is None else nominal
         padded = nominal + [[0.0] * 3] * (10 - len(nominal))
         self.prog.call("Run", padded, count, self.teach, **options)
         return self.prog.get("res")
+
+    def cad_tcp(self, shift: float) -> list[Any]:
+        """A start for \\TcpStart \\TcpCup: the true ball ``shift`` mm above the cup seat."""
+        return teach(self.ctrl, self.tool, above(self.scen.cup.centre, shift))
 
     def log_rows(self) -> list[list[str]]:
         (path,) = sorted(self.home.rglob("*.csv"))
@@ -239,36 +202,44 @@ class Flow:
         return exc.value
 
 
+def cell_sphere(scen: Scenario, name: str) -> Any:
+    return next(s for s in scen.spheres if s.name == name)
+
+
 # ----------------------------------------------------------------------------- the flow
 
 
 @pytest.fixture(scope="module")
 def zero_force_run() -> tuple[Flow, list[Any]]:
     """The default run: \\ZeroForce, no TCP calibration, the nominal tool."""
-    flow = Flow(fixture_scenario())
+    flow = Flow()
     return flow, flow.run()
 
 
 def test_the_flow_corrects_the_displaced_fixture(zero_force_run):
+    """The corrected uframe against the cell's effective truth, and every field of Result
+    against what it must hold."""
     flow, res = zero_force_run
     tcp_done, tcp, tcp_max, spheres, wobj, verify_centre, verify_err, cycle, log_file = res
     frame, old = wobj[0], wobj[1]
-    before = FIXTURE.error_mm(FIXTURE.wobj()[3])
-    after = FIXTURE.error_mm(frame)
+    orient, tcp_used = flow.teach[1], flow.tool[1][0]
+    before = uframe_error_mm(WOBJ[3], orient, tcp_used)
+    after = uframe_error_mm(frame, orient, tcp_used)
     print(f"\nfixture error: CAD {before:.3f} mm, corrected {after:.3f} mm")
-    assert before > 3.0 and after < LIMIT
-    assert np.allclose(np.concatenate(old), np.concatenate(FIXTURE.wobj()[3]), atol=1e-6)
-    assert spheres == 4 and wobj[-3] == 4
+    assert before > 2.5 and after < LIMIT
+    assert np.allclose(np.concatenate(old), np.concatenate(WOBJ[3]), atol=1e-6)
+    assert spheres == 4 and wobj[-3] == 4 and not wobj[-2]
     # written after acceptance: the frame into wFix, the old work object into wFixOld
     assert flow.prog.get("wFix")[3] == frame and flow.prog.get("wFixOld") == flow.before["wFix"]
+    assert flow.prog.get("wFix")[4] == flow.before["wFix"][4]
     assert flow.prog.get("tProbe") == flow.before["tProbe"] and not tcp_done and tcp_max == -1
-    assert tcp == pytest.approx(flow.tool[1][0], abs=1e-4)
-    # the verification sphere in the corrected frame, where the cell has it
-    corrected = (np.array(frame[0]), quat_to_matrix(np.array(frame[1])))
-    true_v = flow.scen.spheres[-1].centre
-    assert np.linalg.norm(FIXTURE.world(corrected, np.array(verify_centre)) - true_v) < LIMIT
+    assert tcp == pytest.approx(tcp_used, abs=1e-4)
+    # the verification sphere measured in the corrected frame, where the model sees it
+    corrected = frame_of(FIXTURE.oframe).then(frame_of(frame))
+    seen = truth.model_point(SCENARIO, cell_sphere(SCENARIO, VERIFY.name).centre, orient, tcp)
+    assert np.linalg.norm(corrected.apply(verify_centre) - seen) < LIMIT
     assert verify_err == pytest.approx(
-        np.linalg.norm(np.subtract(verify_centre, FIXTURE.verify_at)), abs=1e-4
+        float(np.linalg.norm(np.subtract(verify_centre, VERIFY_AT))), abs=1e-4
     )
     assert 0 < cycle <= flow.ctrl.clock.now
     assert log_file == "HOME:/SphereCal/SC_20260101_080000.csv"
@@ -276,11 +247,14 @@ def test_the_flow_corrects_the_displaced_fixture(zero_force_run):
 
 
 def test_the_fits_are_the_spheres(zero_force_run):
-    """Fits{i}: the world fit of reference sphere i, near the cell's sphere."""
+    """Fits{i}: the world fit of reference sphere i, where the model sees the cell's sphere."""
     flow, _ = zero_force_run
     fits = flow.prog.get("fits")
-    for fit, sphere in zip(fits[:4], flow.scen.spheres[:4], strict=True):
-        assert np.linalg.norm(np.subtract(fit[0], sphere.centre)) < LIMIT
+    for fit, sphere in zip(fits[:4], REFERENCE, strict=True):
+        seen = truth.model_point(
+            SCENARIO, cell_sphere(SCENARIO, sphere.name).centre, flow.teach[1], flow.tool[1][0]
+        )
+        assert np.linalg.norm(np.subtract(fit[0], seen)) < LIMIT
         assert fit[8] == POINTS
 
 
@@ -310,8 +284,8 @@ def test_the_log_holds_what_an_integrator_needs(zero_force_run):
     rows = flow.log_rows()
     text = (flow.home / "SphereCal" / "SC_20260101_080000.csv").read_text(encoding="latin-1")
     lines = text.splitlines()
-    print("\n" + "\n".join(lines[:22] + ["..."] + lines[-8:]))
-    assert all(len(line) <= LOG_LINE for line in text.splitlines())
+    print("\n" + "\n".join([*lines[:22], "...", *lines[-8:]]))
+    assert all(len(line) <= LOG_LINE for line in lines)
     assert rows[0] == ["log", "SphereCal", sc_version(), "1"]
     assert rows[1] == ["date", "2026-01-01", "08:00:00"]
     assert rows[-2] == ["answer", "wobj", "OK"] and rows[-1] == ["end", "OK", f"{res[7]:.1f}"]
@@ -333,10 +307,7 @@ def test_the_log_holds_what_an_integrator_needs(zero_force_run):
         "end",
     }
     nominal = {r[1]: [float(v) for v in r[2:]] for r in rows if r[0] == "nominal"}
-    assert nominal == {
-        **{f"S{i + 1}": p for i, p in enumerate(FIXTURE.nominal)},
-        "V": FIXTURE.verify_at,
-    }
+    assert nominal == {**{f"S{i + 1}": p for i, p in enumerate(NOMINAL)}, "V": VERIFY_AT}
     fits = flow.prog.get("fits")
     for i, tag in enumerate(("S1", "S2", "S3", "S4", "V")):
         points = np.array([[float(v) for v in r[3:]] for r in rows if r[:2] == ["point", tag]])
@@ -346,10 +317,8 @@ def test_the_log_holds_what_an_integrator_needs(zero_force_run):
         resid = [float(r[3]) for r in rows if r[:2] == ["resid", tag]]
         # the residuals are the points' distances from the logged sphere (3 decimals of mm)
         assert np.allclose(np.linalg.norm(points - centre, axis=1) - radius, resid, atol=2e-3)
-        if tag != "V":
-            assert np.allclose(centre, fits[i][0], atol=1e-3)
-        else:
-            assert np.allclose(centre, res[5], atol=1e-3)
+        expected = fits[i][0] if tag != "V" else res[5]
+        assert np.allclose(centre, expected, atol=1e-3)
     frame = res[4][0]
     corr_pos = next(r[3:] for r in rows if r[:3] == ["corr", "frame", "pos"])
     assert np.allclose(np.array(corr_pos, float), frame[0], atol=1e-3)
@@ -360,7 +329,7 @@ def test_the_log_holds_what_an_integrator_needs(zero_force_run):
 def test_two_runs_in_one_second_get_two_logs():
     """The name is the controller's date and time; a second log in the same second gets a
     suffix (both runs here fail at their arguments, before any motion)."""
-    flow = Flow(fixture_scenario())
+    flow = Flow()
     for _ in range(2):
         with pytest.raises(RapidError):
             flow.run(Points=3)
@@ -369,7 +338,7 @@ def test_two_runs_in_one_second_get_two_logs():
 
 
 def test_logdir_empty_writes_into_home():
-    flow = Flow(fixture_scenario())
+    flow = Flow()
     with pytest.raises(RapidError):
         flow.run(Points=3, LogDir="")
     assert [p.name for p in flow.home.glob("*.csv")] == ["SC_20260101_080000.csv"]
@@ -381,16 +350,18 @@ def test_logdir_empty_writes_into_home():
 def test_tcp_calibration_first_with_contact_probing():
     """\\TcpStart \\TcpCup from the CAD tool (4.4 mm off), then \\Contact: the TCP is accepted,
     then the work object; both are written at the end, with their backups."""
-    scen = fixture_scenario()
-    flow = Flow(scen, tool=cad_tooldata(scen))
-    start = teach(flow.ctrl, flow.tool, above(scen.cup.centre, 20.0))
-    flow.teach = teach(flow.ctrl, flow.tool, above(scen.spheres[0].nominal_centre, 60.0))
-    res = flow.run(TcpStart=start, TcpCup=True, Contact=flow.ctrl.signals()["diContact"])
+    flow = Flow(tool=cad_tooldata(SCENARIO))
+    start = flow.cad_tcp(20.0)
+    # MeanErr: this seed's mean residual is 0.15 mm, above WobjCalib's default 0.1
+    res = flow.run(
+        TcpStart=start, TcpCup=True, Contact=flow.ctrl.signals()["diContact"], MeanErr=0.2
+    )
     assert res[0] and 0 < res[2] < 0.3
-    assert np.linalg.norm(np.subtract(res[1], scen.probe.true_tcp.pos)) < 0.2
+    # the cup TCP in this cell lies 0.2-0.3 mm from the physical one (the kinematic errors)
+    assert np.linalg.norm(np.subtract(res[1], SCENARIO.probe.true_tcp.pos)) < TCP_LIMIT
     tool = flow.prog.get("tProbe")
     assert tool[1][0] == res[1] and flow.prog.get("tProbeOld") == flow.before["tProbe"]
-    assert FIXTURE.error_mm(res[4][0]) < LIMIT
+    assert uframe_error_mm(res[4][0], flow.teach[1], res[1]) < LIMIT
     assert len(flow.ctrl.pendant.prompts) == 2
     rows = flow.log_rows()
     assert ["args", "tcp", "cup"] in rows and ["args", "mode", "contact"] in rows
@@ -398,58 +369,71 @@ def test_tcp_calibration_first_with_contact_probing():
     assert flow.ctrl.cell.soft == {}
 
 
+def test_tcp_calibration_on_a_sphere_and_verification_on_sphere_1():
+    """Without \\TcpCup the TCP comes from scTcpCalibSphere at TcpStart (taught on the true
+    sphere 1); without \\VerifyAt the verification probes sphere 1 again, in the corrected
+    work object."""
+    flow = Flow(tool=cad_tooldata(SCENARIO))
+    first = cell_sphere(SCENARIO, REFERENCE[0].name)
+    start = teach(flow.ctrl, flow.tool, above(first.centre, SCENARIO.probe.radius + first.radius))
+    res = flow.run(TcpStart=start, VerifyAt=None)
+    assert res[0] and np.linalg.norm(np.subtract(res[1], SCENARIO.probe.true_tcp.pos)) < TCP_LIMIT
+    rows = flow.log_rows()
+    assert ["args", "tcp", "sphere"] in rows
+    assert (
+        next(r for r in rows if r[:2] == ["nominal", "V"])[2:]
+        == next(r for r in rows if r[:2] == ["nominal", "S1"])[2:]
+    )
+    assert res[6] < 0.3 and flow.prog.get("tProbe")[1][0] == res[1]
+
+
 def test_oframe_correction_leaves_the_uframe():
-    flow = Flow(fixture_scenario())
+    flow = Flow()
     res = flow.run(OFrame=True)
     wobj = flow.prog.get("wFix")
     assert wobj[3] == flow.before["wFix"][3] and wobj[4] == res[4][0] and res[4][-2]
-    # the corrected object frame, uframe * oframe, against the true fixture
-    u = (np.array(wobj[3][0]), quat_to_matrix(np.array(wobj[3][1])))
-    o = (np.array(wobj[4][0]), quat_to_matrix(np.array(wobj[4][1])))
-    frame = [list(u[1] @ o[0] + u[0]), list(matrix_to_quat(u[1] @ o[1]))]
-    assert FIXTURE.error_mm(frame) < LIMIT
+    corrected = frame_of(wobj[4]).then(frame_of(wobj[3]))
+    assert object_error_mm(corrected, flow.teach[1], flow.tool[1][0]) < LIMIT
     assert ["args", "frame", "oframe"] in flow.log_rows()
 
 
 def test_soft_probing_is_passed_on():
     """\\Soft probes with ProbeSphere's soft mode: its bias (docs/probing.md) shifts every
-    centre alike, about 0.5 mm here, and the verification sphere with them, so the
-    verification passes: what it cannot see is a bias common to every sphere."""
-    flow = Flow(fixture_scenario())
+    centre alike, about 0.5 mm, and the verification sphere with them, so the verification
+    passes: what it cannot see is a bias common to every sphere."""
+    flow = Flow()
     res = flow.run(Soft=True)
     assert ["args", "mode", "soft"] in flow.log_rows()
-    assert 0.3 < FIXTURE.error_mm(res[4][0]) < 1.0 and res[6] < 0.2
+    error = uframe_error_mm(res[4][0], flow.teach[1], flow.tool[1][0])
+    print(f"\nsoft: fixture error {error:.3f} mm, verification {res[6]:.3f} mm")
+    assert 0.3 < error < 1.0 and res[6] < 0.2
 
 
 # ----------------------------------------------------------------------------- failures
 
 
 def test_a_missing_sphere_is_no_contact():
-    flow = Flow(fixture_scenario(missing=2))
+    flow = Flow(cell_with(missing=REFERENCE[2].name))
     flow.expect_fault("ERR_SC_NOCONTACT", "sphere 3")
     assert "Sphere 3 of 4: locating" in flow.ctrl.pendant.lines
 
 
 def test_residuals_above_maxerr():
-    flow = Flow(fixture_scenario())
-    flow.expect_fault("ERR_SC_WOBJRESID", "correction", MaxErr=0.005)
+    Flow().expect_fault("ERR_SC_WOBJRESID", "correction", MaxErr=0.005)
 
 
 def test_the_operator_rejecting_the_work_object():
-    flow = Flow(fixture_scenario(), answers=["resCancel"])
-    flow.expect_fault("ERR_SC_REJECTED", "acceptance")
+    Flow(answers=("resCancel",)).expect_fault("ERR_SC_REJECTED", "acceptance")
 
 
 def test_the_operator_rejecting_the_tcp():
-    scen = fixture_scenario()
-    flow = Flow(scen, answers=["resCancel"], tool=cad_tooldata(scen))
-    start = teach(flow.ctrl, flow.tool, above(scen.cup.centre, 20.0))
-    flow.expect_fault("ERR_SC_REJECTED", "tcp", TcpStart=start, TcpCup=True)
+    flow = Flow(answers=("resCancel",), tool=cad_tooldata(SCENARIO))
+    flow.expect_fault("ERR_SC_REJECTED", "tcp", TcpStart=flow.cad_tcp(20.0), TcpCup=True)
     assert not any(line.startswith("Sphere") for line in flow.ctrl.pendant.lines)
 
 
 def test_a_collinear_nominal_set_before_any_motion():
-    flow = Flow(fixture_scenario())
+    flow = Flow()
     here = flow.ctrl.cell.probe_centre()
     line = [[0.0, 0.0, 100.0], [50.0, 50.0, 100.0], [100.0, 100.0, 100.0]]
     flow.expect_fault("ERR_SC_COLLINEAR", "arguments", count=3, nominal=line)
@@ -459,14 +443,14 @@ def test_a_collinear_nominal_set_before_any_motion():
 def test_a_sphere_moved_on_the_fixture_is_a_mismatch():
     """Sphere 2 stands 4 mm from where the fixture puts it (moved on its post, bent): it is
     found (within the locating limit), but its distances to the others differ from CAD."""
-    flow = Flow(fixture_scenario(moved={1: np.array([3.0, 2.0, -1.5])}))
+    flow = Flow(cell_with(moved={REFERENCE[1].name: [3.0, 2.0, -1.5]}))
     flow.expect_fault("ERR_SC_MISMATCH", "correction")
 
 
 def test_a_verification_sphere_off_its_place_fails_the_verification():
     """The independent check: the verification sphere 1 mm from where the fixture puts it
     is measured 1 mm off in the corrected work object; nothing is written."""
-    flow = Flow(fixture_scenario(moved={4: np.array([0.6, -0.6, 0.5])}))
+    flow = Flow(cell_with(moved={VERIFY.name: [0.6, -0.6, 0.5]}))
     flow.expect_fault("ERR_SC_VERIFY", "verification")
     verify = next(r for r in flow.log_rows() if r[:2] == ["verify", "error"])
     assert 0.7 < float(verify[2]) < 1.3
@@ -478,21 +462,22 @@ def test_a_verification_sphere_off_its_place_fails_the_verification():
     ids=["points", "points-fraction", "maxverify", "count"],
 )
 def test_bad_arguments_before_any_motion(options):
-    flow = Flow(fixture_scenario())
+    flow = Flow()
     here = flow.ctrl.cell.probe_centre()
     flow.expect_fault("ERR_SC_BADARG", "arguments", **options)
     assert np.allclose(flow.ctrl.cell.probe_centre(), here)
 
 
 def test_teach_must_point_the_tool_down():
-    flow = Flow(fixture_scenario())
-    turn = quat_to_matrix(np.array(flow.teach[1])) @ tilt([1.0, 0.0, 0.0], 20.0)
+    """Tool z 20 deg from straight down: the vertical travel would not be along the tool."""
+    flow = Flow()
+    turn = quat_to_matrix(np.array(flow.teach[1])) @ rot_axis(0, np.radians(20.0))[:3, :3]
     flow.teach[1] = list(map(float, matrix_to_quat(turn)))
     flow.expect_fault("ERR_SC_BADARG", "arguments")
 
 
 def test_a_long_logdir_is_refused_before_the_log():
-    flow = Flow(fixture_scenario())
+    flow = Flow()
     with pytest.raises(RapidError) as exc:
         flow.run(LogDir="x" * 41)
     assert exc.value.name == "ERR_SC_BADARG"
@@ -514,22 +499,3 @@ def sc_version() -> str:
 def test_sc_version_is_the_package_version():
     with (ROOT / "pyproject.toml").open("rb") as f:
         assert sc_version() == tomllib.load(f)["project"]["version"]
-
-
-def test_tcp_calibration_on_a_sphere_and_verification_on_sphere_1():
-    """Without \\TcpCup the TCP comes from scTcpCalibSphere at TcpStart (taught on the true
-    sphere 1); without \\VerifyAt the verification probes sphere 1 again, in the corrected
-    work object."""
-    scen = fixture_scenario()
-    flow = Flow(scen, tool=cad_tooldata(scen))
-    rc = scen.probe.radius + scen.spheres[0].radius
-    start = teach(flow.ctrl, flow.tool, above(scen.spheres[0].centre, rc))
-    res = flow.run(TcpStart=start, VerifyAt=None)
-    assert res[0] and np.linalg.norm(np.subtract(res[1], scen.probe.true_tcp.pos)) < 0.2
-    rows = flow.log_rows()
-    assert ["args", "tcp", "sphere"] in rows
-    assert (
-        next(r for r in rows if r[:2] == ["nominal", "V"])[2:]
-        == next(r for r in rows if r[:2] == ["nominal", "S1"])[2:]
-    )
-    assert res[6] < 0.3 and flow.prog.get("tProbe")[1][0] == res[1]
