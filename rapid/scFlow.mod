@@ -177,15 +177,7 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
         Lift arg.zTravel;
         phase := "acceptance";
         ClkStop clk;
-        scWobjApply res.wobj, WObj, WObjBackup;
-        Write log, "answer,wobj,OK";
-        IF res.tcpDone THEN
-            ToolBackup := Tool;
-            Tool.tframe.trans := res.tcp;
-        ENDIF
-        res.cycleTime := ClkRead(clk);
-        Report res;
-        Write log, "end,OK," + NumToStr(res.cycleTime, 1);
+        Accept Tool, ToolBackup, WObj, WObjBackup, log, clk, res;
         Close log;
         bLog := FALSE;
         Result := res;
@@ -197,6 +189,22 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
     UNDO
         ! aborted (PP moved): close the log
         IF bLog Close log;
+    ENDPROC
+
+    ! The operator's answer to the correction (scWobjApply: OK writes WObj and WObjBackup,
+    ! Cancel raises ERR_SC_REJECTED); then the accepted TCP into Tool (ToolBackup first), the
+    ! summary on the pendant and the log's last line.
+    LOCAL PROC Accept(PERS tooldata Tool, PERS tooldata ToolBackup, PERS wobjdata WObj,
+        PERS wobjdata WObjBackup, VAR iodev Log, VAR clock Clk, INOUT scflowres Res)
+        scWobjApply Res.wobj, WObj, WObjBackup;
+        Write Log, "answer,wobj,OK";
+        IF Res.tcpDone THEN
+            ToolBackup := Tool;
+            Tool.tframe.trans := Res.tcp;
+        ENDIF
+        Res.cycleTime := ClkRead(Clk);
+        Report Res;
+        Write Log, "end,OK," + NumToStr(Res.cycleTime, 1);
     ENDPROC
 
     ! scCalibrate's arguments with their defaults, checked (ERR_SC_BADARG) before any motion;
