@@ -167,7 +167,8 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
         res.tcpMaxErr := -1;
         IF Present(TcpStart) THEN
             phase := "tcp";
-            CalibrateTcp TcpStart, arg, log, clk, res, sigmaTcp \TcpCup?TcpCup \Settle?Settle;
+            CalibrateTcp TcpStart, Teach, arg, log, clk, res, sigmaTcp \TcpCup?TcpCup
+                \Settle?Settle;
         ENDIF
         phase := "spheres";
         MeasureAll WObj, Nominal, Count, Teach, arg, log, sigmaTcp, phase, res \Contact?Contact
@@ -242,9 +243,10 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
 
     ! The TCP calibration at TcpStart (cup or sphere), shown to the operator (scTcpApply:
     ! accepted into flowTool, the scratch tool; rejected: ERR_SC_REJECTED). The clock stops
-    ! while the operator answers.
-    LOCAL PROC CalibrateTcp(robtarget TcpStart, scflowargs arg, VAR iodev Log, VAR clock Clk,
-        INOUT scflowres Res, INOUT pos SigmaTcp \switch TcpCup \num Settle)
+    ! while the operator answers. SigmaTcp: the TCP's 1-sigma in world axes for the tool held
+    ! in Teach's orientation, in which every sphere is probed.
+    LOCAL PROC CalibrateTcp(robtarget TcpStart, robtarget Teach, scflowargs arg, VAR iodev Log,
+        VAR clock Clk, INOUT scflowres Res, INOUT pos SigmaTcp \switch TcpCup \num Settle)
         VAR sctcpres tcpRes;
 
         TPWrite "TCP calibration";
@@ -269,7 +271,7 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
         Res.tcp := tcpRes.tcp;
         Res.tcpMaxErr := tcpRes.maxErr;
         ! the TCP error moves every measured centre alike (the orientation is Teach's)
-        SigmaTcp := WorldSigma(tcpRes.sigma, TcpStart);
+        SigmaTcp := WorldSigma(tcpRes.sigma, Teach);
     ENDPROC
 
     ! Every reference sphere located, probed and fitted in world (wobj0), then the work
