@@ -499,3 +499,44 @@ def sc_version() -> str:
 def test_sc_version_is_the_package_version():
     with (ROOT / "pyproject.toml").open("rb") as f:
         assert sc_version() == tomllib.load(f)["project"]["version"]
+
+
+# ----------------------------------------------------------------------------- integrator
+
+INTEGRATOR = Path(__file__).with_name("flow_integrator.mod")
+
+
+def integrator(scen: Scenario = SCENARIO, answers: tuple[str, ...] = ("resOK", "resOK")):
+    ctrl = VirtualController(scenario=scen, seed=1, answers=answers)
+    sources = {str(p): p.read_text(encoding="latin-1") for p in [*LIBRARY, INTEGRATOR]}
+    return ctrl, ctrl.load_sources(sources, strict=True)
+
+
+def test_the_integrators_targets_are_what_jogging_teaches():
+    """pTeach and pCupStart of flow_integrator.mod (docs/api.md shows it) are the robtargets
+    Flow.teach and Flow.cad_tcp read in the default scenario with the CAD tool."""
+    flow = Flow(tool=cad_tooldata(SCENARIO))
+    _, prog = integrator()
+    assert prog.get("tProbe") == flow.before["tProbe"]
+    assert np.allclose(np.concatenate(prog.get("wPlate")[3]), np.concatenate(WOBJ[3]), atol=1e-6)
+    assert prog.get("wPlate")[4] == WOBJ[4]
+    assert np.allclose(prog.get("posSpheres"), NOMINAL) and prog.get("posVerify") == VERIFY_AT
+    for name, taught in (("pTeach", flow.teach), ("pCupStart", flow.cad_tcp(20.0))):
+        target = prog.get(name)
+        assert np.allclose(target[0], taught[0], atol=1e-3) and target[2] == taught[2]
+        assert abs(abs(np.dot(target[1], taught[1])) - 1) < 1e-6
+
+
+@pytest.mark.parametrize(
+    "answers, error",
+    [(("resOK", "resOK"), ""), (("resOK", "resCancel"), "ERR_SC_REJECTED")],
+    ids=["accepted", "rejected"],
+)
+def test_the_integrators_program(answers, error):
+    ctrl, prog = integrator(answers=answers)
+    before = {n: prog.get(n) for n in ("tProbe", "wPlate")}
+    prog.run("main")
+    assert prog.get("lastError") == error and ctrl.pendant.lines[-1] == "Program continues"
+    changed = prog.get("tProbe") != before["tProbe"] and prog.get("wPlate") != before["wPlate"]
+    assert changed == (error == "")
+    assert ctrl.cell.soft == {}
