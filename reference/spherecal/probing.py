@@ -21,7 +21,7 @@ from .rapid.runtime import Program
 from .rapidlib import RAPID_DIR, rapid_num
 
 FIT_LIBRARY = ("LinAlgQR.mod", "SphereFit.mod")  # scFitSphere and what it needs
-LIBRARY = (*FIT_LIBRARY, "scProbe.mod")
+LIBRARY = (*FIT_LIBRARY, "scProbe.mod", "scLocate.mod")
 #: The fewest touches ProbeSphere takes (its argument check in rapid/scProbe.mod: count < 4).
 MIN_POINTS = 4
 #: The probing modes (``spherecal probe --mode``, benchmarks/probing_study.py) and what each is;
@@ -180,6 +180,12 @@ class Prober:
 
     def fit(self, points: np.ndarray, guess: Sequence[float]) -> list[Any]:
         return fit(self.prog, points, guess)
+
+    def locate(self, ref: list[Any], **options: Any) -> dict[str, Any]:
+        """scLocateSphere (rapid/scLocate.mod) at Reference, taught at the nominal centre;
+        returns its outputs: Centre, and Located and CycleTime when passed."""
+        res = self.prog.call("scLocateSphere", self.tool, WOBJ0, ref, [0.0] * 3, **options)
+        return res.outputs
 
     def probe_sphere(
         self, index: int, count: int, start_angle: float = 0.0, **options: Any
