@@ -50,6 +50,7 @@ def test_the_files_parse_and_have_handlers_to_check():
         "scProbe",
         "scLocate",
         "TcpCalib",
+        "scFlow",
         "FitSphereRW6",
     }
     assert sum(r.error is not None for r in ROUTINES) >= 5
@@ -103,6 +104,8 @@ def test_records_are_global_and_prefixed():
         "sctcpres",
         "sctcpargs",
         "sctcpsph",
+        "scflowres",
+        "scflowargs",
     }
     assert not any(rec.local for rec in records)
 
