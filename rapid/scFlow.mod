@@ -32,7 +32,7 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
     ! is on only inside the called routines, which switch it off on every exit path.
     !
     ! Errors RAISEd to the caller (see docs/api.md, scCalibrate); the log gets the error's name
-    ! and the step as its last line and is closed:
+    ! and the phase as its last line and is closed:
     !   ERR_SC_VERIFY     the verification sphere, probed in the corrected work object, lies
     !                     more than MaxVerify from VerifyAt (nothing shown or written)
     !   ERR_SC_BADARG     (LinAlgQR) an argument out of range, before any motion: Points not
@@ -51,7 +51,9 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
     CONST num SC_FLOW_MAXVERIFY := 0.3;
     ! Default \Points: touches per sphere (docs/probing.md measures the modes with 8).
     CONST num SC_FLOW_POINTS := 8;
-    ! Poses of the TCP calibration, and the largest TCP residual scTcpApply accepts, mm.
+    ! Poses of the TCP calibration (TcpCalib's recommendation), and the largest TCP residual
+    ! scTcpApply accepts, mm (TcpCalib's example's; tests/rapid_lib/test_tcpcalib.py bounds
+    ! the cup's largest residual in the thesis cell by it).
     CONST num SC_FLOW_TCPPOSES := 12;
     CONST num SC_FLOW_TCPMAXERR := 0.3;
     ! The travel plane above the highest sphere reference, mm: clear of the locating touches
