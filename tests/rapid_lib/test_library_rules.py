@@ -50,6 +50,7 @@ def test_the_files_parse_and_have_handlers_to_check():
         "scProbe",
         "scLocate",
         "TcpCalib",
+        "WobjCalib",
         "scFlow",
         "FitSphereRW6",
     }
@@ -104,6 +105,7 @@ def test_records_are_global_and_prefixed():
         "sctcpres",
         "sctcpargs",
         "sctcpsph",
+        "scwobjres",
         "scflowres",
         "scflowargs",
     }
