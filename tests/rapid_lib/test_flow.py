@@ -38,6 +38,8 @@ from spherecal.rapid.values import copy_value
 from spherecal.rapidlib import rapid_num
 from spherecal.tcpcal import above, teach
 
+from ..conftest import api_example
+
 ROOT = Path(__file__).resolve().parents[2]
 MODULES = ("LinAlgQR", "SphereFit", "scProbe", "TcpCalib", "scLocate", "WobjCalib", "scFlow")
 LIBRARY = [ROOT / "rapid" / f"{m}.mod" for m in MODULES]
@@ -510,6 +512,10 @@ def integrator(scen: Scenario = SCENARIO, answers: tuple[str, ...] = ("resOK", "
     ctrl = VirtualController(scenario=scen, seed=1, answers=answers)
     sources = {str(p): p.read_text(encoding="latin-1") for p in [*LIBRARY, INTEGRATOR]}
     return ctrl, ctrl.load_sources(sources, strict=True)
+
+
+def test_the_integrator_is_the_docs_example():
+    assert api_example("scCalibrate (scFlow.mod)") == INTEGRATOR.read_text(encoding="latin-1")
 
 
 def test_the_integrators_targets_are_what_jogging_teaches():
