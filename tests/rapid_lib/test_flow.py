@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+from spherecal import wobjcal
 from spherecal.cell import truth
 from spherecal.cell.scenario import (
     PoseData,
@@ -369,6 +370,16 @@ def test_tcp_calibration_first_with_contact_probing():
     assert ["args", "tcp", "cup"] in rows and ["args", "mode", "contact"] in rows
     assert ["answer", "tcp", "OK"] in rows
     assert flow.ctrl.cell.soft == {}
+    # the TCP's sigma (flange axes, logged) turned into world axes for Teach's orientation is
+    # the common error of every centre: the u95 bounds are WobjCalib's reference's with it
+    tcp_sigma = np.array(next(r for r in rows if r[:2] == ["tcp", "sigma"])[2:5], float)
+    flange = quat_to_matrix(np.array(flow.teach[1])) @ quat_to_matrix(np.array(tool[1][1])).T
+    common = np.sqrt(np.diag(flange @ np.diag(tcp_sigma**2) @ flange.T))
+    fits = flow.prog.get("fits")[:4]
+    centres, sigmas = np.array([f[0] for f in fits]), np.array([f[6] for f in fits])
+    pos, rot = wobjcal.u95(centres, sigmas, common)
+    assert res[4][8] == pytest.approx(pos, rel=2e-3) and res[4][9] == pytest.approx(rot, rel=2e-3)
+    assert pos > wobjcal.u95(centres, sigmas)[0] * 1.05  # the common part counts
 
 
 def test_tcp_calibration_on_a_sphere_and_verification_on_sphere_1():
