@@ -88,7 +88,7 @@ def _isfile(
         return kind is not None  # no type given: only whether it exists
     if kind is None:  # a type asked of nothing (assumptions l)
         raise rapid_error("ERR_FILEACC", f"'{path}' does not exist")
-    return bool(directory) and kind == "directory" or bool(reg) and kind == "file"
+    return (bool(directory) and kind == "directory") or (bool(reg) and kind == "file")
 
 
 @builtin("PROC MakeDir(string Path)")
