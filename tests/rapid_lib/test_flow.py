@@ -469,6 +469,20 @@ def test_a_verification_sphere_off_its_place_fails_the_verification():
     assert 0.7 < float(verify[2]) < 1.3
 
 
+def test_an_abort_closes_the_log():
+    """The operator stops the run and moves PP (abort_at, while sphere 2 is located): the UNDO
+    handlers switch soft servo off and close the log, which ends without an end line;
+    nothing is written."""
+    flow = Flow()
+    flow.ctrl.abort_at = 100.0  # s of simulated time: sphere 1 takes about 90 s
+    flow.run()
+    assert {n: flow.prog.get(n) for n in PERS_NAMES} == flow.before
+    assert flow.ctrl.cell.soft == {} and flow.ctrl.clock.now == pytest.approx(100.0)
+    assert flow.devices and all(d.handle is None for d in flow.devices)
+    tags = [r[:3] for r in flow.log_rows()]
+    assert ["fit", "S1", "centre"] in tags and tags[-1] == ["sphere", "S2", "expected"]
+
+
 @pytest.mark.parametrize(
     "options",
     [{"Points": 3}, {"Points": 10.5}, {"MaxVerify": 0.0}, {"count": 11}],
