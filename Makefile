@@ -3,6 +3,8 @@ PY ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
+# the demo's offline program (checked like the library)
+PROGRAMS := reference/spherecal/programs
 
 .PHONY: demo test lint check bench accuracy repeatability probing-study tcp-study install-check clean
 
@@ -12,16 +14,10 @@ $(STAMP): pyproject.toml setup.py constraints.txt
 	touch $(STAMP)
 
 demo: $(STAMP)
-	@echo "Probing the thesis's cell: ProbeSphere and scFitSphere (rapid/) on the virtual IRB 1600ID."
-	$(BIN)/spherecal check rapid
-	$(BIN)/spherecal probe --scenario thesis-irb1600id --points 8 --seed 1
-	@echo "The same sphere with the two accurate modes (docs/probing.md):"
-	$(BIN)/spherecal probe --scenario thesis-irb1600id --points 8 --seed 1 --mode zero-force
-	$(BIN)/spherecal probe --scenario thesis-irb1600id --points 8 --seed 1 --mode contact
-	@echo "Calibrating the probe TCP from the CAD tool (TcpCalib.mod, both methods):"
-	$(BIN)/spherecal tcp --scenario thesis-irb1600id --seed 1
-	$(BIN)/spherecal tcp --scenario thesis-irb1600id --seed 1 --method cup
-	@echo "The DefAccFrame work-object correction joins the demo with its issue."
+	@echo "The whole calibration in the virtual cell: scCalibrate (rapid/scFlow.mod) calibrates the"
+	@echo "probe TCP, corrects the displaced fixture's work object, then the offline program runs."
+	$(BIN)/spherecal check rapid $(PROGRAMS)
+	$(BIN)/spherecal demo --out out
 
 test: lint check
 	$(BIN)/pytest -n 2
@@ -32,7 +28,7 @@ lint: $(STAMP)
 	$(BIN)/mypy reference/spherecal
 
 check: $(STAMP)
-	$(BIN)/spherecal check rapid robotstudio
+	$(BIN)/spherecal check rapid robotstudio $(PROGRAMS)
 	$(BIN)/spherecal check --robotware 6 rapid/*.mod rapid/rw6/*.mod
 
 bench: $(STAMP)

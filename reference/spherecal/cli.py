@@ -10,10 +10,12 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from .cell.scenario import ScenarioError
+from .demo import DEFAULT_SCENARIO, DEFAULT_SEED, run_demo, summary
 from .probing import DEFAULT_MODE, MIN_POINTS, MODES, max_points, probe_scenario
 from .rapid.controller import VirtualController
 from .rapid.errors import CheckFailed, RapidError
 from .rapid.robotware import DEFAULT_TARGET, TARGETS
+from .report import write_plots, write_report
 from .tcp import MIN_POSES
 from .tcpcal import (
     DEFAULT_METHOD,
@@ -162,6 +164,30 @@ def cmd_tcp(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_demo(args: argparse.Namespace) -> int:
+    """The whole calibration in the virtual cell (spherecal.demo), the pendant dialogue live,
+    then the summary; report.json and the plots in --out."""
+    out = Path(args.out)
+    try:
+        run = run_demo(args.scenario, args.seed, out, echo=print)
+    except RapidError as err:
+        print(_located(err), file=sys.stderr)
+        return EXIT_RAPID_ERROR
+    print(summary(run))
+    print(f"wrote {write_report(run, out)}")
+    try:
+        plots = write_plots(run, out)
+    except ImportError:
+        print(
+            "spherecal demo: the plots need matplotlib: pip install 'spherecal[demo]'",
+            file=sys.stderr,
+        )
+        return EXIT_CHECK_ERROR
+    for path in plots:
+        print(f"wrote {path}")
+    return 0
+
+
 def tcp_table(run: TcpRun) -> str:
     """The result as rows x, y, z of the flange frame, with what each row is."""
     u95 = [run.k2 * s for s in run.sigma_mm] if run.k2 > 0 else None
@@ -304,6 +330,27 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=cmd_tcp)
+    p = sub.add_parser(
+        "demo", help="calibrate the TCP and the fixture's work object in the virtual cell (scFlow)"
+    )
+    p.add_argument(
+        "--scenario",
+        default=DEFAULT_SCENARIO,
+        help=f"preset name or TOML file with a [fixture] and a [cup] (default {DEFAULT_SCENARIO})",
+    )
+    p.add_argument(
+        "--seed",
+        type=_seed,
+        default=DEFAULT_SEED,
+        help=f"seed of the cell's noise (>= 0, default {DEFAULT_SEED})",
+    )
+    p.add_argument(
+        "--out",
+        default="out",
+        help="directory of report.json and the plots; HOME: of the controller is its home/ "
+        "(default out)",
+    )
+    p.set_defaults(func=cmd_demo)
     return parser
 
 
