@@ -15,6 +15,7 @@ Monte Carlo can call it many times; ``summary`` and ``report.py`` present one ru
 
 from __future__ import annotations
 
+import csv
 import tempfile
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -24,15 +25,24 @@ from typing import Any
 import numpy as np
 
 from . import __version__
-from .cell.scenario import Scenario, ScenarioError, cad_tooldata, load_scenario
-from .cell.transforms import matrix_to_quat, quat_to_matrix
+from .cell.errors import CellError
+from .cell.scenario import (
+    FixtureData,
+    PoseData,
+    Scenario,
+    ScenarioError,
+    cad_tooldata,
+    load_scenario,
+)
+from .cell.transforms import matrix_to_quat, quat_to_matrix, rotation_angle
+from .cell.truth import effective_uframe, model_points
 from .frames import Frame
 from .probing import contact_signal
-from .rapid.builtins.registry import WOBJ0
 from .rapid.controller import VirtualController
 from .rapid.devices import Pendant
 from .rapid.errcodes import PENDANT_CONSTS
 from .rapid.runtime import Program, new_data
+from .rapid.types import Type
 from .rapidlib import RAPID_DIR
 from .tcpcal import START_HEIGHT, above, teach
 
@@ -44,7 +54,7 @@ ANSWERS = ("resOK", "resOK")
 MODE = "contact"
 PROGRAM = Path(__file__).resolve().parent / "programs" / "FixtureProgram.mod"
 #: The offline program is written for this fixture (its [fixture] name); another is not run.
-PROGRAM_FIXTURE = "fixture-irb1600id"
+PROGRAM_FIXTURE = "plate"
 #: Teach is taught this far (mm) above touching the first reference sphere's CAD place: clear of
 #: a sphere displaced by a few mm, as an operator stops short of it.
 TEACH_GAP = 25.0
@@ -69,13 +79,17 @@ GOALS = (
 @dataclass
 class SphereOutcome:
     """One fixture sphere as the flow measured it, world (wobj0) frame, mm. ``true_centre`` is
-    the effective truth: where the robot's own model puts the TCP when the real probe centre
-    is at the sphere's physical centre (``physical_centre``); the fit can only find that."""
+    the effective truth: where the robot's own model puts the true TCP when the real probe
+    centre is at the sphere's physical centre (``physical_centre``); ``tool_centre`` where it
+    puts the calibrated TCP, which the spheres are probed with: the fit of a flawless probing.
+    So error_mm = |fitted - true| holds the TCP's error and the probing's, probing_error_mm
+    the probing's alone."""
 
     name: str
     role: str
     true_centre: list[float]
     physical_centre: list[float]
+    tool_centre: list[float]
     fitted_centre: list[float]
     radius: float
     points: list[list[float]] = field(repr=False)
@@ -83,6 +97,10 @@ class SphereOutcome:
     @property
     def error_mm(self) -> float:
         return float(np.linalg.norm(np.subtract(self.fitted_centre, self.true_centre)))
+
+    @property
+    def probing_error_mm(self) -> float:
+        return float(np.linalg.norm(np.subtract(self.fitted_centre, self.tool_centre)))
 
     def residuals(self) -> list[float]:
         """Each point's distance from the fitted sphere, mm (outside > 0)."""
@@ -93,14 +111,19 @@ class SphereOutcome:
 @dataclass
 class WobjOutcome:
     """The work object's uframe (world): CAD, the effective truth and the corrected one, each
-    as [[x, y, z], [q1, q2, q3, q4]]; the errors as wobjcal.correction_error gives them."""
+    as [[x, y, z], [q1, q2, q3, q4]]; the errors as wobjcal.correction_error gives them, over
+    cad_points (oframe * at of every fixture sphere). position_error_tool_mm: the same against
+    the effective frame of the calibrated TCP (what a program with that tool meets in the
+    probing orientation: the TCP's error left out)."""
 
     cad: list[Any]
     truth: list[Any]
     corrected: list[Any]
     cad_points: list[list[float]]
+    point_names: list[str]
     position_error_mm: float
     rotation_error_deg: float
+    position_error_tool_mm: float
     u95_position_mm: float
     u95_rotation_deg: float
     max_err_mm: float
@@ -187,6 +210,13 @@ def frame_pose(f: Frame) -> list[Any]:
     return [[float(v) for v in f.origin], [float(v) for v in matrix_to_quat(f.rotation)]]
 
 
+def correction_error(frame: Frame, truth: Frame, cad_points: Any) -> tuple[float, float]:
+    """Stand-in for wobjcal.correction_error until branch wobj lands."""
+    p = np.asarray(cad_points, dtype=np.float64)
+    pos = float(np.linalg.norm(frame.apply(p) - truth.apply(p), axis=1).max())
+    return pos, float(np.degrees(rotation_angle(frame.rotation.T @ truth.rotation)))
+
+
 def library_files() -> list[Path]:
     """The RAPID library (every module scFlow needs) and the offline program, one task."""
     return [*sorted(RAPID_DIR.glob("*.mod")), PROGRAM]
@@ -209,72 +239,242 @@ class Demo:
         if scenario.cup is None:
             raise ScenarioError(f"{scenario.source}: no [cup]: the demo calibrates the TCP in it")
         self.scenario = scenario
-        self.fixture = scenario.fixture
+        self.seed = seed
+        self.fixture: FixtureData = scenario.fixture
+        self.reference = [s for s in self.fixture.spheres if s.role == "reference"]
+        verify = [s for s in self.fixture.spheres if s.role == "verify"]
+        if not verify:
+            raise ScenarioError(f"{scenario.source}: the [fixture] has no sphere of role verify")
+        self.verify = verify[0]
         self.ctrl = VirtualController(home=home, scenario=scenario, seed=seed)
         self.ctrl.pendant = DialoguePendant(answers, echo)
         self.prog: Program = self.ctrl.load(library_files())
-        self.prog.set("tProbe", cad_tooldata(scenario))
-        self.prog.set("wobjFixture", self.cad_wobj())
 
     def cad_wobj(self) -> list[Any]:
         """The work object as the offline program's CAD has it."""
         f = self.fixture
-        return [
-            False,
-            True,
-            "",
-            [list(f.uframe.pos), list(f.uframe.quat)],
-            [list(f.oframe.pos), list(f.oframe.quat)],
-        ]
+        return [False, True, "", _pose(f.uframe), _pose(f.oframe)]
 
     def contact_radius(self) -> float:
-        return self.scenario.probe.radius + self.fixture.spheres[0].radius
+        return self.scenario.probe.radius + self.reference[0].radius
 
     def teach(self) -> tuple[list[Any], list[Any]]:
-        """Teach (over the first reference sphere's CAD place, tool z down), then TcpStart
-        (START_HEIGHT over the cup seat, where scTcpCalibCup starts), both by jogging with the
-        CAD tool; the robot stays at TcpStart."""
+        """Teach (TEACH_GAP over touching the first reference sphere's CAD place, tool z
+        down), then TcpStart (START_HEIGHT over the cup seat, where scTcpCalibCup starts),
+        both jogged with the CAD tool; the robot stays at TcpStart."""
         s = self.scenario
-        first = self.reference_spheres()[0]
-        over = above(first.nominal_centre, self.contact_radius() + TEACH_GAP)
-        taught = teach(self.ctrl, cad_tooldata(s), over)
         assert s.cup is not None  # checked in __init__
-        start = teach(self.ctrl, cad_tooldata(s), above(s.cup.centre, START_HEIGHT))
-        return taught, start
+        first = self.cad_frame().apply(self.reference[0].at)
+        points = (
+            (
+                "Teach over " + self.reference[0].name,
+                above(first, self.contact_radius() + TEACH_GAP),
+            ),
+            ("TcpStart over the cup", above(s.cup.centre, START_HEIGHT)),
+        )
+        taught = []
+        for what, ball in points:
+            try:
+                taught.append(teach(self.ctrl, cad_tooldata(s), ball))
+            except CellError as err:
+                raise ScenarioError(
+                    f"{s.source}: {what} cannot be taught by jogging ({err})"
+                ) from None
+        return taught[0], taught[1]
 
-    def reference_spheres(self) -> list[Any]:
-        return [sp for sp in self.fixture_spheres() if sp.role == "reference"]
-
-    def fixture_spheres(self) -> list[Any]:
-        return list(self.fixture.spheres)
-
-    def empty(self, type_name: str) -> Any:
-        """A fresh value of a RAPID type of the loaded library (e.g. a result record)."""
-        return new_data(self.prog.task.types[type_name.lower()], [])
+    def cad_frame(self) -> Frame:
+        """The object frame in world as CAD has it (uframe * oframe)."""
+        f = self.fixture
+        return pose_frame(_pose(f.oframe)).then(pose_frame(_pose(f.uframe)))
 
     def true_frame(self) -> Frame:
-        """The fixture's object frame where it physically is (actual uframe * oframe)."""
+        """The object frame where the fixture physically is (actual uframe * oframe)."""
         f = self.fixture
-        return pose_frame([f.oframe.pos, f.oframe.quat]).then(
-            pose_frame([f.actual.pos, f.actual.quat])
+        return pose_frame(_pose(f.oframe)).then(pose_frame(_pose(f.actual)))
+
+    def calibrate(self, taught: list[Any], start: list[Any]) -> dict[str, Any]:
+        """scCalibrate as an integrator's program calls it: the program's CAD tool and work
+        object, the reference spheres' CAD centres, \\TcpStart \\TcpCup \\Contact \\VerifyAt;
+        returns its outputs (Tool, WObj, Result, Fits, ...)."""
+        s = self.scenario
+        tool = cad_tooldata(s)
+        count = len(self.reference)
+        self.result_type = param_type(self.prog, "scCalibrate", "Result")
+        self.fit_type = param_type(self.prog, "scCalibrate", "Fits")
+        fits = new_data(self.fit_type, [count])
+        res = self.prog.call(
+            "scCalibrate",
+            tool,
+            tool,
+            self.cad_wobj(),
+            self.cad_wobj(),
+            [list(sp.at) for sp in self.reference],
+            count,
+            taught,
+            new_data(self.result_type, []),
+            TcpStart=start,
+            TcpCup=True,
+            Contact=self.ctrl.signals()[contact_signal(s)],
+            VerifyAt=list(self.verify.at),
+            ContactRadius=self.contact_radius(),
+            Settle=s.motion.probe_settle,
+            Fits=fits,
+        )
+        return res.outputs
+
+    def run(self) -> DemoRun:
+        taught, start = self.teach()
+        out = self.calibrate(taught, start)
+        result = record(self.result_type, out["Result"], "wobj")
+        orient = taught[1]  # every sphere is probed in Teach's orientation
+        spheres = self.spheres(out, result, orient)
+        tool, wobj = out["Tool"], out["WObj"]
+        return DemoRun(
+            scenario=self.scenario.name,
+            seed=self.seed,
+            mode=MODE,
+            version=__version__,
+            spheres=spheres,
+            tcp_true=[float(v) for v in self.scenario.probe.true_tcp.pos],
+            tcp_calibrated=[float(v) for v in tool[1][0]],
+            wobj=self.wobj_outcome(result["wobj"], orient, result["tcp"]),
+            verify_error_mm=float(result["verifyErr"]),
+            verify_sphere=self.verify.name,
+            cycle_time_s=float(result["cycleTime"]),
+            program=self.program(tool, wobj) if self.fixture.name == PROGRAM_FIXTURE else None,
+            log_file=str(result["logFile"]),
         )
 
-    def run_program(self, wobj: list[Any]) -> list[list[float]]:
-        """The offline program in ``wobj``: the true probe centre (world) at each target."""
+    def spheres(
+        self, out: dict[str, Any], result: dict[str, Any], orient: list[float]
+    ) -> list[SphereOutcome]:
+        """Every fixture sphere the flow measured: the reference spheres' fits (world) from
+        \\Fits, the verification sphere's centre (corrected work object) mapped to world,
+        the probe points and the verification fit's radius from the run's CSV log."""
+        log = read_log(self.ctrl.files.resolve(result["logFile"], None))
+        corrected = pose_frame(_pose(self.fixture.oframe)).then(pose_frame(result["wobj"]["frame"]))
+        fits = [record(self.fit_type, f) for f in out["Fits"]]
+        measured = [(f["centre"], f["radius"]) for f in fits]
+        measured.append((corrected.apply(result["verifyCentre"]), log.radius["V"]))
+        points = [log.points[f"S{i + 1}"] for i in range(len(self.reference))]
+        points.append([list(map(float, p)) for p in corrected.apply(log.points["V"])])
+        world = {sp.name: sp.centre for sp in self.scenario.spheres}
+        named = [*self.reference, self.verify]
+        physical = [world[sp.name] for sp in named]
+        true = model_points(self.scenario, physical, orient)
+        with_tool = model_points(self.scenario, physical, orient, result["tcp"])
+        return [
+            SphereOutcome(
+                name=sp.name,
+                role=sp.role,
+                true_centre=_floats(t),
+                physical_centre=_floats(p),
+                tool_centre=_floats(m),
+                fitted_centre=_floats(centre),
+                radius=float(radius),
+                points=pts,
+            )
+            for sp, t, p, m, (centre, radius), pts in zip(
+                named, true, physical, with_tool, measured, points, strict=True
+            )
+        ]
+
+    def wobj_outcome(
+        self, wobj: dict[str, Any], orient: list[float], tcp: list[float]
+    ) -> WobjOutcome:
+        """The corrected uframe against the effective truth (cell.truth.effective_uframe in
+        the probing orientation), over every fixture sphere's CAD point (oframe * at)."""
+        cad_points = pose_frame(_pose(self.fixture.oframe)).apply(
+            [sp.at for sp in self.fixture.spheres]
+        )
+        truth = effective_uframe(self.scenario, orient)
+        corrected = pose_frame(wobj["frame"])
+        position, rotation = correction_error(corrected, truth, cad_points)
+        tool_truth = effective_uframe(self.scenario, orient, tcp)
+        position_tool, _ = correction_error(corrected, tool_truth, cad_points)
+        return WobjOutcome(
+            cad=self.cad_wobj()[3],
+            truth=frame_pose(truth),
+            corrected=[list(map(float, v)) for v in wobj["frame"]],
+            cad_points=[_floats(p) for p in cad_points],
+            point_names=[sp.name for sp in self.fixture.spheres],
+            position_error_mm=position,
+            rotation_error_deg=rotation,
+            position_error_tool_mm=position_tool,
+            u95_position_mm=float(wobj["u95Pos"]),
+            u95_rotation_deg=float(wobj["u95Rot"]),
+            max_err_mm=float(wobj["maxErr"]),
+            mean_err_mm=float(wobj["meanErr"]),
+        )
+
+    def program(self, tool: list[Any], wobj: list[Any]) -> ProgramOutcome:
+        """The offline program with the calibrated tool, in the CAD work object and then in
+        the corrected one: the true probe centre at each target and where it truly is."""
+        self.prog.set("tProbe", tool)
+        targets = self.prog.get("pTargets")
+        before, after = (self.visit(w, len(targets)) for w in (self.cad_wobj(), wobj))
+        return ProgramOutcome(
+            names=list(self.prog.get("targetNames")),
+            true_targets=[
+                list(map(float, p)) for p in self.true_frame().apply([t[0] for t in targets])
+            ],
+            before=before,
+            after=after,
+        )
+
+    def visit(self, wobj: list[Any], count: int) -> list[list[float]]:
+        """GoTarget 1..count in ``wobj``: the true probe centre (world) at each."""
         self.prog.set("wobjFixture", wobj)
         reached = []
-        for index in range(1, self.program_count() + 1):
+        for index in range(1, count + 1):
             self.prog.call("GoTarget", index)
             reached.append([float(v) for v in self.ctrl.cell.probe_centre()])
         return reached
 
-    def program_count(self) -> int:
-        return len(self.prog.get("pTargets"))
 
-    def program_truth(self) -> list[list[float]]:
-        """Where the program's targets truly are on the fixture (world)."""
-        targets = [t[0] for t in self.prog.get("pTargets")]
-        return [[float(v) for v in p] for p in self.true_frame().apply(targets)]
+def _floats(values: Any) -> list[float]:
+    return [float(v) for v in values]
+
+
+def _pose(p: PoseData) -> list[Any]:
+    return [list(p.pos), list(p.quat)]
+
+
+def param_type(prog: Program, routine: str, name: str) -> Type:
+    """The data type of a parameter of a loaded routine (e.g. a result record's)."""
+    (sym,) = (p for p in prog.find_routine(routine).info.param_syms if p.name == name)
+    assert sym.ty is not None  # the checker refuses a parameter of an unknown type
+    return sym.ty
+
+
+def record(ty: Type, value: list[Any], inner: str | None = None) -> dict[str, Any]:
+    """A record value by field name; ``inner``: the field of that name, a record itself."""
+    fields = ty.base.fields
+    out = {name: v for (name, _), v in zip(fields, value, strict=True)}
+    if inner is not None:
+        out[inner] = record(dict(fields)[inner], out[inner])
+    return out
+
+
+@dataclass
+class Log:
+    """What the demo reads from scCalibrate's CSV log (docs/log-format.md): the probe points
+    and fitted radius per sphere tag (S1.., V), each in the frame it was probed in."""
+
+    points: dict[str, list[list[float]]]
+    radius: dict[str, float]
+
+
+def read_log(path: Path) -> Log:
+    points: dict[str, list[list[float]]] = {}
+    radius: dict[str, float] = {}
+    with path.open(newline="", encoding="latin-1") as f:
+        for row in csv.reader(f):
+            if row[0] == "point":
+                points.setdefault(row[1], []).append([float(v) for v in row[3:6]])
+            elif row[:1] == ["fit"] and row[2] == "radius":
+                radius[row[1]] = float(row[3])
+    return Log(points, radius)
 
 
 def run_demo(
@@ -313,21 +513,24 @@ def summary(run: DemoRun) -> str:
     rows = [
         f"SphereCal {run.version} demo: scenario {run.scenario}, seed {run.seed}, probing mode "
         f"{run.mode}; world frame, mm",
-        f"{'sphere':<8}{'role':<10}{'true centre':>30}{'fitted centre':>30}{'error':>8}",
+        f"{'sphere':<8}{'role':<10}{'true centre':>30}{'fitted centre':>30}{'error':>8}"
+        f"{'probing':>8}",
     ]
     for s in run.spheres:
         rows.append(
             f"{s.name:<8}{s.role:<10}{_vec(s.true_centre):>30}{_vec(s.fitted_centre):>30}"
-            f"{s.error_mm:8.3f}"
+            f"{s.error_mm:8.3f}{s.probing_error_mm:8.3f}"
         )
     w = run.wobj
     rows += [
-        "(true centre: where the robot's own model has the sphere, the truth a fit can reach)",
+        "(true centre: where the robot's own model puts the true TCP at the sphere's centre; "
+        "probing: the error against where it puts the calibrated TCP, the TCP's share left out)",
         f"TCP (flange frame): true {_vec(run.tcp_true)}, calibrated {_vec(run.tcp_calibrated)}, "
         f"error {run.tcp_error_mm:.3f}",
-        f"work object: position error {w.position_error_mm:.4f} mm (u95 {w.u95_position_mm:.4f}),"
-        f" rotation error {w.rotation_error_deg:.4f} deg (u95 {w.u95_rotation_deg:.4f}); "
-        f"DefAccFrame MaxErr {w.max_err_mm:.4f}, MeanErr {w.mean_err_mm:.4f}",
+        f"work object: position error {w.position_error_mm:.4f} mm (u95 {w.u95_position_mm:.4f};"
+        f" {w.position_error_tool_mm:.4f} without the TCP's share), rotation error "
+        f"{w.rotation_error_deg:.4f} deg (u95 {w.u95_rotation_deg:.4f})",
+        f"DefAccFrame residuals: MaxErr {w.max_err_mm:.4f}, MeanErr {w.mean_err_mm:.4f}",
         f"verification on {run.verify_sphere} in the corrected work object: "
         f"{run.verify_error_mm:.4f}",
     ]

@@ -39,6 +39,8 @@ def as_json(run: DemoRun) -> dict[str, Any]:
                 "error_mm": s.error_mm,
                 "role": s.role,
                 "physical_centre": s.physical_centre,
+                "tool_centre": s.tool_centre,
+                "probing_error_mm": s.probing_error_mm,
                 "radius": s.radius,
                 "points": s.points,
             }
@@ -54,6 +56,7 @@ def as_json(run: DemoRun) -> dict[str, Any]:
             "rotation_error_deg": w.rotation_error_deg,
             "u95_position_mm": w.u95_position_mm,
             "u95_rotation_deg": w.u95_rotation_deg,
+            "position_error_tool_mm": w.position_error_tool_mm,
             "max_err_mm": w.max_err_mm,
             "mean_err_mm": w.mean_err_mm,
             "cad": w.cad,
@@ -187,6 +190,8 @@ def _correction(run: DemoRun) -> Any:
         ax.quiver(tip[:, a], tip[:, b], d2[:, a], d2[:, b], **_ARROW, color="tab:red")
         ax.plot([], [], color="tab:blue", label=f"CAD -> true, x{k_shift:.3g}")
         ax.plot([], [], color="tab:red", label=f"true -> corrected, x{k_left:.3g}")
+        for name, x, y in zip(w.point_names, cad[:, a], cad[:, b], strict=True):
+            ax.annotate(name, (x, y), xytext=(4, -10), textcoords="offset points", fontsize=7)
         ax.set_aspect("equal", adjustable="datalim")
         ax.set_xlabel("xyz"[a] + ", mm (world)")
         ax.set_ylabel("xyz"[b] + ", mm (world)")
