@@ -515,3 +515,60 @@ def test_tcp_target_out_of_reach_is_a_scenario_error(
     code, out, err = cli(argv, capsys)
     assert (code, out) == (2, "") and "internal error" not in err
     assert f"{target} cannot be taught by jogging (ERR_OUTSIDE_REACH" in err, err
+
+
+# ----------------------------------------------------------------------------- spherecal demo
+
+DEMO_SEED = "2"  # TEMPORARY, as tests/test_demo.py's SEED
+
+
+def fixture_text(old: str, new: str) -> str:
+    """The default scenario's file with one line replaced."""
+    from spherecal.cell.scenario import PRESETS
+
+    text = (PRESETS / "fixture-irb1600id.toml").read_text()
+    assert old in text
+    return text.replace(old, new)
+
+
+def test_demo_prints_the_dialogue_and_summary_and_writes_the_report(tmp_path: Path, capsys) -> None:
+    out = tmp_path / "out"
+    code, text, err = cli(["demo", "--seed", DEMO_SEED, "--out", out], capsys)
+    assert (code, err) == (0, "")
+    lines = text.splitlines()
+    assert "+-- answer: resOK" in lines and "Sphere 4 of 4: probing" in lines
+    assert sum(line.startswith("goal ") for line in lines) == 3
+    written = [line.removeprefix("wrote ") for line in lines if line.startswith("wrote ")]
+    names = ["report.json", "spheres.png", "residuals.png", "correction.png"]
+    assert written == [str(out / n) for n in names]
+    assert all((out / n).stat().st_size > 0 for n in names)
+    assert sorted(p.name for p in (out / "home").rglob("*.csv")) == ["SC_20260101_080000.csv"]
+
+
+def test_demo_rapid_error_exits_1_with_its_place(tmp_path: Path, capsys) -> None:
+    """The fixture 40 mm from its CAD place: the coarse touches find no sphere; the RAPID
+    error as file:line:col: NAME (errno): message, exit 1."""
+    old = "actual = { pos = [2.4, 798.4, 151.0]"
+    scenario = write(
+        tmp_path, "far.toml", fixture_text(old, "actual = { pos = [2.4, 758.4, 151.0]")
+    )
+    code, _, err = cli(["demo", "--scenario", scenario, "--out", tmp_path / "o"], capsys)
+    assert code == 1
+    assert re.fullmatch(r"\S+\.mod:\d+:\d+: ERR_SC_\w+ \(\d+\): .+\n", err), err
+
+
+def test_demo_needs_a_fixture(tmp_path: Path, capsys) -> None:
+    code, out, err = cli(["demo", "--scenario", "thesis-irb1600id", "--out", tmp_path], capsys)
+    assert (code, out) == (2, "") and "no [fixture]: the demo calibrates one" in err
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["--scenario", "no-such-preset"], "no scenario preset 'no-such-preset'"),
+        (["--seed", "-1"], "a seed is an integer >= 0"),
+    ],
+)
+def test_demo_argument_errors_exit_2(tmp_path: Path, capsys, argv: list[str], message: str) -> None:
+    code, out, err = cli(["demo", *argv, "--out", tmp_path], capsys)
+    assert (code, out) == (2, "") and message in err, err

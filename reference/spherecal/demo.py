@@ -155,7 +155,8 @@ class ProgramOutcome:
 
 @dataclass
 class DemoRun:
-    """One run of the demo: everything report.json and the plots show."""
+    """One run of the demo: everything report.json and the plots show; ``orient`` is the tool
+    orientation (world quaternion) every sphere is probed in, that of the truth."""
 
     scenario: str
     seed: int | None
@@ -170,6 +171,7 @@ class DemoRun:
     cycle_time_s: float
     program: ProgramOutcome | None
     log_file: str
+    orient: list[float]
     pendant: list[str] = field(default_factory=list, repr=False)
 
     @property
@@ -343,6 +345,7 @@ class Demo:
             cycle_time_s=float(result["cycleTime"]),
             program=self.program(tool, wobj) if self.fixture.name == PROGRAM_FIXTURE else None,
             log_file=str(result["logFile"]),
+            orient=_floats(orient),
         )
 
     def spheres(

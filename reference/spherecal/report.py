@@ -71,6 +71,7 @@ def as_json(run: DemoRun) -> dict[str, Any]:
         "version": run.version,
         "mode": run.mode,
         "log_file": run.log_file,
+        "probe_orientation": run.orient,
         "goals": [
             {"name": g.name, "limit": g.limit, "unit": g.unit, "value": v, "met": _met(v, g.limit)}
             for g, v in run.goal_values()
