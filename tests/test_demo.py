@@ -80,20 +80,25 @@ def test_report_holds_the_issues_schema(demo) -> None:
 
 
 def test_spheres_against_the_cells_truth(demo) -> None:
+    """true_centre: the model point of the sphere's physical centre for the calibrated TCP
+    (the tool the spheres are probed with); true_tcp_centre: for the true TCP."""
     run, report, _ = demo
     world = {s.name: s.centre for s in SCENARIO.spheres}
     names = [s["name"] for s in report["spheres"]]
     assert names == [s.name for s in SCENARIO.fixture.spheres]  # reference ones, then verify
     physical = [world[n] for n in names]
-    true = model_points(SCENARIO, physical, run.orient)
-    for s, p, t in zip(report["spheres"], physical, true, strict=True):
+    true = model_points(SCENARIO, physical, run.orient, report["tcp"]["calibrated"])
+    true_tcp = model_points(SCENARIO, physical, run.orient)
+    for s, p, t, tt in zip(report["spheres"], physical, true, true_tcp, strict=True):
         assert s["physical_centre"] == pytest.approx(p, abs=1e-9)
         assert s["true_centre"] == pytest.approx(t, abs=1e-9)
+        assert s["true_tcp_centre"] == pytest.approx(tt, abs=1e-9)
         fitted = np.array(s["fitted_centre"])
         assert s["error_mm"] == pytest.approx(np.linalg.norm(fitted - t), abs=1e-9)
+        assert s["error_true_tcp_mm"] == pytest.approx(np.linalg.norm(fitted - tt), abs=1e-9)
         assert 0 < s["error_mm"] < 1.0  # found: far closer than the 3 mm displacement
     # the kinematic errors are in the truth: the model sees the spheres 0.5-1 mm off
-    assert np.linalg.norm(np.subtract(true, physical), axis=1).min() > 0.3
+    assert np.linalg.norm(np.subtract(true_tcp, physical), axis=1).min() > 0.3
 
 
 def test_fitted_centres_are_the_flows(demo) -> None:
@@ -134,7 +139,7 @@ def test_tcp_against_the_cell(demo) -> None:
 def test_work_object_errors_against_the_effective_truth(demo) -> None:
     run, report, out = demo
     w = report["wobj"]
-    truth = effective_uframe(SCENARIO, run.orient)
+    truth = effective_uframe(SCENARIO, run.orient, report["tcp"]["calibrated"])
     assert w["true"][0] == pytest.approx(truth.origin, abs=1e-9)
     oframe = SCENARIO.fixture.oframe
     cad = apply(frame([oframe.pos, oframe.quat]), [s.at for s in SCENARIO.fixture.spheres])
@@ -143,6 +148,9 @@ def test_work_object_errors_against_the_effective_truth(demo) -> None:
     angle = math.degrees(rotation_angle(corrected[0].T @ truth.rotation))
     assert w["position_error_mm"] == pytest.approx(distance, abs=1e-9)
     assert w["rotation_error_deg"] == pytest.approx(angle, abs=1e-9)
+    true_tcp = effective_uframe(SCENARIO, run.orient)
+    distance = np.linalg.norm(apply(corrected, cad) - true_tcp.apply(cad), axis=1).max()
+    assert w["position_error_true_tcp_mm"] == pytest.approx(distance, abs=1e-9)
     rows = log_rows(out, run)
     assert [w["u95_position_mm"], w["u95_rotation_deg"]] == pytest.approx(
         row(rows, "corr", "u95"), abs=1e-4

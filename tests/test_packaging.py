@@ -34,6 +34,7 @@ def test_wheel_ships_the_rapid_library_where_probing_looks(tmp_path: Path) -> No
         zf.extractall(tmp_path / "site")
     shipped = {n.removeprefix(SHIPPED + "/") for n in names if n.startswith(SHIPPED + "/")}
     assert expected and expected <= shipped
+    assert "spherecal/programs/FixtureProgram.mod" in names  # the demo's offline program
 
     env = {k: v for k, v in os.environ.items() if k not in ("SPHERECAL_RAPID", "PYTHONPATH")}
     env["PYTHONPATH"] = str(tmp_path / "site")

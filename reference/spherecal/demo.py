@@ -32,6 +32,7 @@ from .cell.scenario import (
     Scenario,
     ScenarioError,
     cad_tooldata,
+    fixture_cad_points,
     load_scenario,
 )
 from .cell.transforms import matrix_to_quat, quat_to_matrix, rotation_angle
@@ -79,17 +80,18 @@ GOALS = (
 @dataclass
 class SphereOutcome:
     """One fixture sphere as the flow measured it, world (wobj0) frame, mm. ``true_centre`` is
-    the effective truth: where the robot's own model puts the true TCP when the real probe
-    centre is at the sphere's physical centre (``physical_centre``); ``tool_centre`` where it
-    puts the calibrated TCP, which the spheres are probed with: the fit of a flawless probing.
-    So error_mm = |fitted - true| holds the TCP's error and the probing's, probing_error_mm
-    the probing's alone."""
+    the effective truth (cell.truth.model_points): where the robot's own model puts the
+    calibrated TCP, which the spheres are probed with, when the real probe centre is at the
+    sphere's physical centre (``physical_centre``): what a flawless probing finds, so
+    error_mm is the probing's error. ``true_tcp_centre``: the same for the true TCP (what a
+    flawless TCP calibration would give as well), so error_true_tcp_mm holds the TCP's error
+    too."""
 
     name: str
     role: str
     true_centre: list[float]
     physical_centre: list[float]
-    tool_centre: list[float]
+    true_tcp_centre: list[float]
     fitted_centre: list[float]
     radius: float
     points: list[list[float]] = field(repr=False)
@@ -99,8 +101,8 @@ class SphereOutcome:
         return float(np.linalg.norm(np.subtract(self.fitted_centre, self.true_centre)))
 
     @property
-    def probing_error_mm(self) -> float:
-        return float(np.linalg.norm(np.subtract(self.fitted_centre, self.tool_centre)))
+    def error_true_tcp_mm(self) -> float:
+        return float(np.linalg.norm(np.subtract(self.fitted_centre, self.true_tcp_centre)))
 
     def residuals(self) -> list[float]:
         """Each point's distance from the fitted sphere, mm (outside > 0)."""
@@ -112,9 +114,10 @@ class SphereOutcome:
 class WobjOutcome:
     """The work object's uframe (world): CAD, the effective truth and the corrected one, each
     as [[x, y, z], [q1, q2, q3, q4]]; the errors as wobjcal.correction_error gives them, over
-    cad_points (oframe * at of every fixture sphere). position_error_tool_mm: the same against
-    the effective frame of the calibrated TCP (what a program with that tool meets in the
-    probing orientation: the TCP's error left out)."""
+    cad_points (oframe * at of every fixture sphere). The truth is cell.truth.effective_uframe
+    for the calibrated TCP in the probing orientation (what a program with that tool meets);
+    position_error_true_tcp_mm: the same against the effective frame of the true TCP, so it
+    holds the TCP calibration's error as well."""
 
     cad: list[Any]
     truth: list[Any]
@@ -123,7 +126,7 @@ class WobjOutcome:
     point_names: list[str]
     position_error_mm: float
     rotation_error_deg: float
-    position_error_tool_mm: float
+    position_error_true_tcp_mm: float
     u95_position_mm: float
     u95_rotation_deg: float
     max_err_mm: float
@@ -364,37 +367,37 @@ class Demo:
         world = {sp.name: sp.centre for sp in self.scenario.spheres}
         named = [*self.reference, self.verify]
         physical = [world[sp.name] for sp in named]
-        true = model_points(self.scenario, physical, orient)
-        with_tool = model_points(self.scenario, physical, orient, result["tcp"])
+        true = model_points(self.scenario, physical, orient, result["tcp"])
+        true_tcp = model_points(self.scenario, physical, orient)
         return [
             SphereOutcome(
                 name=sp.name,
                 role=sp.role,
                 true_centre=_floats(t),
                 physical_centre=_floats(p),
-                tool_centre=_floats(m),
+                true_tcp_centre=_floats(m),
                 fitted_centre=_floats(centre),
                 radius=float(radius),
                 points=pts,
             )
             for sp, t, p, m, (centre, radius), pts in zip(
-                named, true, physical, with_tool, measured, points, strict=True
+                named, true, physical, true_tcp, measured, points, strict=True
             )
         ]
 
     def wobj_outcome(
         self, wobj: dict[str, Any], orient: list[float], tcp: list[float]
     ) -> WobjOutcome:
-        """The corrected uframe against the effective truth (cell.truth.effective_uframe in
-        the probing orientation), over every fixture sphere's CAD point (oframe * at)."""
-        cad_points = pose_frame(_pose(self.fixture.oframe)).apply(
-            [sp.at for sp in self.fixture.spheres]
-        )
-        truth = effective_uframe(self.scenario, orient)
+        """The corrected uframe against the effective truth (WobjOutcome), over every fixture
+        sphere's CAD point (oframe * at); ``tcp``: the calibrated TCP the spheres were probed
+        with."""
+        cad_points = fixture_cad_points(self.fixture)
+        truth = effective_uframe(self.scenario, orient, tcp)
         corrected = pose_frame(wobj["frame"])
         position, rotation = correction_error(corrected, truth, cad_points)
-        tool_truth = effective_uframe(self.scenario, orient, tcp)
-        position_tool, _ = correction_error(corrected, tool_truth, cad_points)
+        true_tcp, _ = correction_error(
+            corrected, effective_uframe(self.scenario, orient), cad_points
+        )
         return WobjOutcome(
             cad=self.cad_wobj()[3],
             truth=frame_pose(truth),
@@ -403,7 +406,7 @@ class Demo:
             point_names=[sp.name for sp in self.fixture.spheres],
             position_error_mm=position,
             rotation_error_deg=rotation,
-            position_error_tool_mm=position_tool,
+            position_error_true_tcp_mm=true_tcp,
             u95_position_mm=float(wobj["u95Pos"]),
             u95_rotation_deg=float(wobj["u95Rot"]),
             max_err_mm=float(wobj["maxErr"]),
@@ -516,22 +519,21 @@ def summary(run: DemoRun) -> str:
     rows = [
         f"SphereCal {run.version} demo: scenario {run.scenario}, seed {run.seed}, probing mode "
         f"{run.mode}; world frame, mm",
-        f"{'sphere':<8}{'role':<10}{'true centre':>30}{'fitted centre':>30}{'error':>8}"
-        f"{'probing':>8}",
+        f"{'sphere':<8}{'role':<10}{'true centre':>30}{'fitted centre':>30}{'error':>8}{'+TCP':>8}",
     ]
     for s in run.spheres:
         rows.append(
             f"{s.name:<8}{s.role:<10}{_vec(s.true_centre):>30}{_vec(s.fitted_centre):>30}"
-            f"{s.error_mm:8.3f}{s.probing_error_mm:8.3f}"
+            f"{s.error_mm:8.3f}{s.error_true_tcp_mm:8.3f}"
         )
     w = run.wobj
     rows += [
-        "(true centre: where the robot's own model puts the true TCP at the sphere's centre; "
-        "probing: the error against where it puts the calibrated TCP, the TCP's share left out)",
+        "(true centre: where the robot's own model puts the calibrated TCP when the real one "
+        "is at the sphere's centre; +TCP: the error against the same for the true TCP)",
         f"TCP (flange frame): true {_vec(run.tcp_true)}, calibrated {_vec(run.tcp_calibrated)}, "
         f"error {run.tcp_error_mm:.3f}",
         f"work object: position error {w.position_error_mm:.4f} mm (u95 {w.u95_position_mm:.4f};"
-        f" {w.position_error_tool_mm:.4f} without the TCP's share), rotation error "
+        f" {w.position_error_true_tcp_mm:.4f} with the TCP's error), rotation error "
         f"{w.rotation_error_deg:.4f} deg (u95 {w.u95_rotation_deg:.4f})",
         f"DefAccFrame residuals: MaxErr {w.max_err_mm:.4f}, MeanErr {w.mean_err_mm:.4f}",
         f"verification on {run.verify_sphere} in the corrected work object: "
