@@ -19,6 +19,7 @@ import csv
 import tempfile
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from functools import cache
 from pathlib import Path
 from typing import Any
 
@@ -39,7 +40,9 @@ from .cell.transforms import matrix_to_quat, quat_to_matrix, rotation_angle
 from .cell.truth import effective_uframe, model_points
 from .frames import Frame
 from .probing import contact_signal
-from .rapid.controller import VirtualController
+from .rapid.ast import Module
+from .rapid.checker import check_task
+from .rapid.controller import VirtualController, parse_sources
 from .rapid.devices import Pendant
 from .rapid.errcodes import PENDANT_CONSTS
 from .rapid.runtime import Program, new_data
@@ -227,6 +230,13 @@ def library_files() -> list[Path]:
     return [*sorted(RAPID_DIR.glob("*.mod")), PROGRAM]
 
 
+@cache
+def _library() -> tuple[Module, ...]:
+    """library_files parsed once per process: parsing is a third of a run, and a Monte Carlo
+    runs many (the checker and the compiler only read the syntax trees)."""
+    return tuple(parse_sources({str(p): p.read_text(encoding="latin-1") for p in library_files()}))
+
+
 class Demo:
     """A virtual controller with the library and the offline program loaded, in a scenario's
     cell; its steps are the operator's: teach, calibrate, run the program."""
@@ -253,7 +263,7 @@ class Demo:
         self.verify = verify[0]
         self.ctrl = VirtualController(home=home, scenario=scenario, seed=seed)
         self.ctrl.pendant = DialoguePendant(answers, echo)
-        self.prog: Program = self.ctrl.load(library_files())
+        self.prog = Program(check_task(list(_library()), False, self.ctrl.signals()), self.ctrl)
 
     def cad_wobj(self) -> list[Any]:
         """The work object as the offline program's CAD has it."""
