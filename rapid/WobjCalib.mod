@@ -237,13 +237,16 @@ MODULE WobjCalib(SYSMODULE, NOSTEPIN)
     ENDPROC
 
     ! DefAccFrame's lists: uframe (default) one = oframe * nominal, two = measured (world);
-    ! oframe: one = nominal, two = uframe^-1 * measured.
+    ! oframe: one = nominal, two = uframe^-1 * measured (each a target with a unit rotation).
     LOCAL PROC PointLists(wobjdata WObj, pos Nominal{*}, pos Measured{*}, num n, bool oframe,
         INOUT robtarget one{*}, INOUT robtarget two{*})
         VAR pose back;
 
         back := PoseInv(WObj.uframe);
         FOR i FROM 1 TO n DO
+            ! only trans is read; a unit rotation keeps the targets valid (assumptions z11)
+            one{i} := [[0, 0, 0], [1, 0, 0, 0], [0, 0, 0, 0], [9E9, 9E9, 9E9, 9E9, 9E9, 9E9]];
+            two{i} := one{i};
             IF oframe THEN
                 one{i}.trans := Nominal{i};
                 two{i}.trans := PoseVect(back, Measured{i});
@@ -359,11 +362,13 @@ MODULE WobjCalib(SYSMODULE, NOSTEPIN)
         covW{2, 2} := m{1, 1} * m{3, 3} - m{1, 3} * m{1, 3};
         covW{2, 3} := m{1, 2} * m{1, 3} - m{1, 1} * m{2, 3};
         covW{3, 3} := m{1, 1} * m{2, 2} - m{1, 2} * m{1, 2};
+        covW{2, 1} := covW{1, 2};
+        covW{3, 1} := covW{1, 3};
+        covW{3, 2} := covW{2, 3};
         det := m{1, 1} * covW{1, 1} + m{1, 2} * covW{1, 2} + m{1, 3} * covW{1, 3};
         FOR i FROM 1 TO 3 DO
-            FOR j FROM i TO 3 DO
+            FOR j FROM 1 TO 3 DO
                 covW{i, j} := s2 * covW{i, j} / det;
-                covW{j, i} := covW{i, j};
             ENDFOR
         ENDFOR
     ENDPROC
@@ -433,7 +438,7 @@ MODULE WobjCalib(SYSMODULE, NOSTEPIN)
         UIMsgBox \Header:="Apply the corrected " + name + "? (mm, deg)",
             "Old " + PosText(Result.old.trans) \MsgLine2:="New " + PosText(Result.frame.trans)
             \MsgLine3:="Shift " + PosText(Result.shift) \MsgLine4:="|Shift| "
-            + NumToStr(Result.transMm, 3) + ", rot " + NumToStr(Result.rotDeg, 3) + ", "
+            + NumToStr(Result.transMm, 3) + " rot " + NumToStr(Result.rotDeg, 3) + ", "
             + NumToStr(Result.count, 0) + " spheres" \MsgLine5:=ErrText(Result)
             \Buttons:=btnOKCancel \Icon:=iconInfo \Result:=answer;
         IF answer <> resOK RAISE ERR_SC_REJECTED;
