@@ -32,7 +32,7 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
     ! is on only inside the called routines, which switch it off on every exit path.
     !
     ! Errors RAISEd to the caller (see docs/api.md, scCalibrate); the log gets the error's name
-    ! and the step as its last line and is closed:
+    ! and the phase as its last line and is closed:
     !   ERR_SC_VERIFY     the verification sphere, probed in the corrected work object, lies
     !                     more than MaxVerify from VerifyAt (nothing shown or written)
     !   ERR_SC_BADARG     (LinAlgQR) an argument out of range, before any motion: Points not
@@ -46,12 +46,14 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
 
     ! The library's version (pyproject.toml's; tests/rapid_lib/test_flow.py keeps them equal).
     CONST string SC_VERSION := "0.1.0";
-    ! Default \MaxVerify, mm: the goal after the correction (0.1 mm at the program's targets,
-    ! issue 10) plus the verification sphere's own probing error (docs/api.md, scCalibrate).
-    CONST num SC_FLOW_MAXVERIFY := 0.2;
-    ! Default \Points: touches per sphere.
-    CONST num SC_FLOW_POINTS := 10;
-    ! Poses of the TCP calibration, and the largest TCP residual scTcpApply accepts, mm.
+    ! Default \MaxVerify, mm: the correction's goal at the program's targets (0.1 mm) plus the
+    ! 95 % spread of one probed centre (0.21 mm; docs/api.md, scCalibrate, Verification).
+    CONST num SC_FLOW_MAXVERIFY := 0.3;
+    ! Default \Points: touches per sphere (docs/probing.md measures the modes with 8).
+    CONST num SC_FLOW_POINTS := 8;
+    ! Poses of the TCP calibration (TcpCalib's recommendation), and the largest TCP residual
+    ! scTcpApply accepts, mm (TcpCalib's example's; tests/rapid_lib/test_tcpcalib.py bounds
+    ! the cup's largest residual in the thesis cell by it).
     CONST num SC_FLOW_TCPPOSES := 12;
     CONST num SC_FLOW_TCPMAXERR := 0.3;
     ! The travel plane above the highest sphere reference, mm: clear of the locating touches
@@ -167,24 +169,18 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
         res.tcpMaxErr := -1;
         IF Present(TcpStart) THEN
             phase := "tcp";
-            CalibrateTcp TcpStart, arg, log, clk, res, sigmaTcp \TcpCup?TcpCup \Settle?Settle;
+            CalibrateTcp TcpStart, Teach, arg, log, clk, res, sigmaTcp \TcpCup?TcpCup
+                \Settle?Settle;
         ENDIF
         phase := "spheres";
         MeasureAll WObj, Nominal, Count, Teach, arg, log, sigmaTcp, phase, res \Contact?Contact
             \Settle?Settle \MaxErr?MaxErr \MeanErr?MeanErr \OFrame?OFrame \Fits?Fits;
         phase := "verification";
         Verify WObj, Teach, arg, log, res \Contact?Contact \Settle?Settle;
+        Lift arg.zTravel;
         phase := "acceptance";
         ClkStop clk;
-        scWobjApply res.wobj, WObj, WObjBackup;
-        Write log, "answer,wobj,OK";
-        IF res.tcpDone THEN
-            ToolBackup := Tool;
-            Tool.tframe.trans := res.tcp;
-        ENDIF
-        res.cycleTime := ClkRead(clk);
-        Report res;
-        Write log, "end,OK," + NumToStr(res.cycleTime, 1);
+        Accept Tool, ToolBackup, WObj, WObjBackup, log, clk, res;
         Close log;
         bLog := FALSE;
         Result := res;
@@ -196,6 +192,22 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
     UNDO
         ! aborted (PP moved): close the log
         IF bLog Close log;
+    ENDPROC
+
+    ! The operator's answer to the correction (scWobjApply: OK writes WObj and WObjBackup,
+    ! Cancel raises ERR_SC_REJECTED); then the accepted TCP into Tool (ToolBackup first), the
+    ! summary on the pendant and the log's last line.
+    LOCAL PROC Accept(PERS tooldata Tool, PERS tooldata ToolBackup, PERS wobjdata WObj,
+        PERS wobjdata WObjBackup, VAR iodev Log, VAR clock Clk, INOUT scflowres Res)
+        scWobjApply Res.wobj, WObj, WObjBackup;
+        Write Log, "answer,wobj,OK";
+        IF Res.tcpDone THEN
+            ToolBackup := Tool;
+            Tool.tframe.trans := Res.tcp;
+        ENDIF
+        Res.cycleTime := ClkRead(Clk);
+        Report Res;
+        Write Log, "end,OK," + NumToStr(Res.cycleTime, 1);
     ENDPROC
 
     ! scCalibrate's arguments with their defaults, checked (ERR_SC_BADARG) before any motion;
@@ -233,15 +245,17 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
 
     ! The TCP calibration at TcpStart (cup or sphere), shown to the operator (scTcpApply:
     ! accepted into flowTool, the scratch tool; rejected: ERR_SC_REJECTED). The clock stops
-    ! while the operator answers.
-    LOCAL PROC CalibrateTcp(robtarget TcpStart, scflowargs arg, VAR iodev Log, VAR clock Clk,
-        INOUT scflowres Res, INOUT pos SigmaTcp \switch TcpCup \num Settle)
+    ! while the operator answers. SigmaTcp: the TCP's 1-sigma in world axes for the tool held
+    ! in Teach's orientation, in which every sphere is probed.
+    LOCAL PROC CalibrateTcp(robtarget TcpStart, robtarget Teach, scflowargs arg, VAR iodev Log,
+        VAR clock Clk, INOUT scflowres Res, INOUT pos SigmaTcp \switch TcpCup \num Settle)
         VAR sctcpres tcpRes;
 
         TPWrite "TCP calibration";
         Transfer TcpStart, arg.zTravel;
-        MoveL TcpStart, TRAVEL, fine, flowTool \WObj:=wobj0;
         IF Present(TcpCup) THEN
+            ! Start lies in free air above the seat; the sphere method starts above Reference
+            MoveL TcpStart, TRAVEL, fine, flowTool \WObj:=wobj0;
             scTcpCalibCup flowTool, TcpStart, SC_FLOW_TCPPOSES, tcpRes \Settle?Settle;
         ELSE
             scTcpCalibSphere flowTool, TcpStart, SC_FLOW_TCPPOSES, tcpRes
@@ -259,7 +273,7 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
         Res.tcp := tcpRes.tcp;
         Res.tcpMaxErr := tcpRes.maxErr;
         ! the TCP error moves every measured centre alike (the orientation is Teach's)
-        SigmaTcp := WorldSigma(tcpRes.sigma, TcpStart);
+        SigmaTcp := WorldSigma(tcpRes.sigma, Teach);
     ENDPROC
 
     ! Every reference sphere located, probed and fitted in world (wobj0), then the work
@@ -358,17 +372,24 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
         IF Res.verifyErr > arg.maxVerify RAISE ERR_SC_VERIFY;
     ENDPROC
 
-    ! Stiff, with flowTool in wobj0: straight up or down to the travel plane zTravel, along it
-    ! to above pTo (turning into its orientation), where the next step goes straight down.
+    ! Stiff, with flowTool in wobj0: straight up or down to the travel plane zTravel (Lift),
+    ! along it to above pTo (turning into its orientation), where the next step goes down.
     LOCAL PROC Transfer(robtarget pTo, num zTravel)
         VAR robtarget pVia;
 
-        pVia := CRobT(\Tool:=flowTool \WObj:=wobj0);
-        pVia.trans.z := zTravel;
-        MoveL pVia, TRAVEL, fine, flowTool \WObj:=wobj0;
+        Lift zTravel;
         pVia := pTo;
         pVia.trans.z := zTravel;
         MoveL pVia, TRAVEL, fine, flowTool \WObj:=wobj0;
+    ENDPROC
+
+    ! Stiff, straight up or down from where the robot stands to the travel plane zTravel.
+    LOCAL PROC Lift(num zTravel)
+        VAR robtarget pUp;
+
+        pUp := CRobT(\Tool:=flowTool \WObj:=wobj0);
+        pUp.trans.z := zTravel;
+        MoveL pUp, TRAVEL, fine, flowTool \WObj:=wobj0;
     ENDPROC
 
     ! ProbeSphere's Reference in WObj for a sphere centred at posCentre (WObj): the probe

@@ -51,6 +51,7 @@ def test_the_files_parse_and_have_handlers_to_check():
         "scLocate",
         "TcpCalib",
         "WobjCalib",
+        "scFlow",
         "FitSphereRW6",
     }
     assert sum(r.error is not None for r in ROUTINES) >= 5
@@ -105,6 +106,8 @@ def test_records_are_global_and_prefixed():
         "sctcpargs",
         "sctcpsph",
         "scwobjres",
+        "scflowres",
+        "scflowargs",
     }
     assert not any(rec.local for rec in records)
 
