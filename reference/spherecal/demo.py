@@ -36,7 +36,6 @@ from .cell.scenario import (
     fixture_cad_points,
     load_scenario,
 )
-from .cell.transforms import matrix_to_quat, quat_to_matrix, rotation_angle
 from .cell.truth import effective_uframe, model_points
 from .frames import Frame
 from .probing import contact_signal
@@ -49,6 +48,7 @@ from .rapid.runtime import Program, new_data
 from .rapid.types import Type
 from .rapidlib import RAPID_DIR
 from .tcpcal import START_HEIGHT, above, teach
+from .wobjcal import correction_error, frame_pose, pose_frame
 
 DEFAULT_SCENARIO = "fixture-irb1600id"
 DEFAULT_SEED = 1
@@ -206,23 +206,6 @@ class DialoguePendant(Pendant):
                 self.echo(f"|   {line}")
             self.echo(f"+-- answer: {names.get(answer, answer)}")
         return answer
-
-
-def pose_frame(p: Sequence[Any]) -> Frame:
-    """A RAPID pose [[x, y, z], [q1..q4]] as a Frame."""
-    return Frame(quat_to_matrix(p[1]), np.array(p[0], dtype=np.float64))
-
-
-def frame_pose(f: Frame) -> list[Any]:
-    """A Frame as a RAPID pose [[x, y, z], [q1..q4]]."""
-    return [[float(v) for v in f.origin], [float(v) for v in matrix_to_quat(f.rotation)]]
-
-
-def correction_error(frame: Frame, truth: Frame, cad_points: Any) -> tuple[float, float]:
-    """Stand-in for wobjcal.correction_error until branch wobj lands."""
-    p = np.asarray(cad_points, dtype=np.float64)
-    pos = float(np.linalg.norm(frame.apply(p) - truth.apply(p), axis=1).max())
-    return pos, float(np.degrees(rotation_angle(frame.rotation.T @ truth.rotation)))
 
 
 def library_files() -> list[Path]:

@@ -17,7 +17,8 @@ from typing import Any
 
 import numpy as np
 
-from .demo import DemoRun, ProgramOutcome, pose_frame
+from .demo import DemoRun, ProgramOutcome
+from .wobjcal import pose_frame
 
 REPORT = "report.json"
 PLOTS = ("spheres.png", "residuals.png", "correction.png")
