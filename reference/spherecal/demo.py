@@ -247,6 +247,8 @@ class Demo:
         self.ctrl = VirtualController(home=home, scenario=scenario, seed=seed)
         self.ctrl.pendant = DialoguePendant(answers, echo)
         self.prog = Program(check_task(list(_library()), False, self.ctrl.signals()), self.ctrl)
+        self.result_type = param_type(self.prog, "scCalibrate", "Result")
+        self.fit_type = param_type(self.prog, "scCalibrate", "Fits")
 
     def cad_wobj(self) -> list[Any]:
         """The work object as the offline program's CAD has it."""
@@ -262,7 +264,7 @@ class Demo:
         both jogged with the CAD tool; the robot stays at TcpStart."""
         s = self.scenario
         assert s.cup is not None  # checked in __init__
-        first = self.cad_frame().apply(self.reference[0].at)
+        first = self.cad_frame().apply(self.reference[0].at)  # its CAD centre in world
         points = (
             (
                 "Teach over " + self.reference[0].name,
@@ -297,8 +299,6 @@ class Demo:
         s = self.scenario
         tool = cad_tooldata(s)
         count = len(self.reference)
-        self.result_type = param_type(self.prog, "scCalibrate", "Result")
-        self.fit_type = param_type(self.prog, "scCalibrate", "Fits")
         fits = new_data(self.fit_type, [count])
         res = self.prog.call(
             "scCalibrate",
