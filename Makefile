@@ -29,7 +29,7 @@ lint: $(STAMP)
 
 check: $(STAMP)
 	$(BIN)/spherecal check rapid robotstudio $(PROGRAMS)
-	$(BIN)/spherecal check --robotware 6 rapid/*.mod rapid/rw6/*.mod
+	$(BIN)/spherecal check --robotware 6 rapid/*.mod rapid/rw6/*.mod $(PROGRAMS)
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/interpreter_speed.py
