@@ -194,11 +194,15 @@ def _correction(run: DemoRun) -> Any:
         ax.plot([], [], color="tab:red", label=f"true -> corrected, x{k_left:.3g}")
         for name, x, y in zip(w.point_names, cad[:, a], cad[:, b], strict=True):
             ax.annotate(name, (x, y), xytext=(4, -10), textcoords="offset points", fontsize=7)
-        ax.set_aspect("equal", adjustable="datalim")
+        ends = np.vstack([cad, tip, tip + d2])[:, [a, b]]
+        margin = 0.1 * span
+        ax.set_xlim(ends[:, 0].min() - margin, ends[:, 0].max() + margin)
+        ax.set_ylim(ends[:, 1].min() - margin, ends[:, 1].max() + margin)
+        ax.set_aspect("equal", adjustable="box")
         ax.set_xlabel("xyz"[a] + ", mm (world)")
         ax.set_ylabel("xyz"[b] + ", mm (world)")
         ax.set_title(view, fontsize=9)
-        ax.legend(fontsize=7, loc="best")
+    fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center", ncols=3, fontsize=8)
     return fig
 
 
