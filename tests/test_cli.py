@@ -572,3 +572,21 @@ def test_demo_needs_a_fixture(tmp_path: Path, capsys) -> None:
 def test_demo_argument_errors_exit_2(tmp_path: Path, capsys, argv: list[str], message: str) -> None:
     code, out, err = cli(["demo", *argv, "--out", tmp_path], capsys)
     assert (code, out) == (2, "") and message in err, err
+
+
+def test_demo_without_matplotlib_writes_the_report_and_says_what_to_install(
+    tmp_path: Path, capsys, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The plots are the one part needing the demo extra; the run and report.json stand."""
+    import spherecal.cli as cli_module
+
+    def no_matplotlib(run: object, out: Path) -> list[Path]:
+        raise ImportError("No module named 'matplotlib'")
+
+    monkeypatch.setattr(cli_module, "run_demo", lambda *a, **k: "run")
+    monkeypatch.setattr(cli_module, "summary", lambda run: f"summary of {run}")
+    monkeypatch.setattr(cli_module, "write_report", lambda run, out: out / "report.json")
+    monkeypatch.setattr(cli_module, "write_plots", no_matplotlib)
+    code, out, err = cli(["demo", "--out", tmp_path], capsys)
+    assert code == 2 and out == f"summary of run\nwrote {tmp_path / 'report.json'}\n"
+    assert "pip install 'spherecal[demo]'" in err

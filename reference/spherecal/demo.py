@@ -10,7 +10,14 @@ targets on the fixture's CAD) runs stiff twice, in the CAD work object and in th
 and the true TCP at each target is compared with the true fixture target.
 
 ``run_demo`` returns the numbers only (no printing, no files but the controller's HOME:), so a
-Monte Carlo can call it many times; ``summary`` and ``report.py`` present one run.
+Monte Carlo can call it many times; ``summary`` and ``report.py`` present one run. For many runs:
+``scen = load_scenario(DEFAULT_SCENARIO)`` once, then ``run_demo(scen, seed, out=None)`` per
+seed (about 1.5 s each; the library is parsed once per process) gives a DemoRun:
+``run.wobj.position_error_mm``, ``.rotation_error_deg``, ``.u95_position_mm``,
+``.u95_rotation_deg``, ``.position_error_true_tcp_mm``, ``run.program.error_mm_after``,
+``run.tcp_error_mm``, ``run.spheres[i].error_mm``, ``run.goal_values()``. A run the library
+refuses (e.g. ERR_SC_WOBJRESID, ERR_SC_VERIFY) raises spherecal.rapid.errors.RapidError (its
+``name``), with nothing written, as on a controller: count those, they are part of the result.
 """
 
 from __future__ import annotations
