@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+from spherecal import wobjcal
 from spherecal.cell import truth
 from spherecal.cell.scenario import (
     PoseData,
@@ -37,6 +38,8 @@ from spherecal.rapid.parser import parse_module
 from spherecal.rapid.values import copy_value
 from spherecal.rapidlib import rapid_num
 from spherecal.tcpcal import above, teach
+
+from ..conftest import api_example
 
 ROOT = Path(__file__).resolve().parents[2]
 MODULES = ("LinAlgQR", "SphereFit", "scProbe", "TcpCalib", "scLocate", "WobjCalib", "scFlow")
@@ -367,6 +370,16 @@ def test_tcp_calibration_first_with_contact_probing():
     assert ["args", "tcp", "cup"] in rows and ["args", "mode", "contact"] in rows
     assert ["answer", "tcp", "OK"] in rows
     assert flow.ctrl.cell.soft == {}
+    # the TCP's sigma (flange axes, logged) turned into world axes for Teach's orientation is
+    # the common error of every centre: the u95 bounds are WobjCalib's reference's with it
+    tcp_sigma = np.array(next(r for r in rows if r[:2] == ["tcp", "sigma"])[2:5], float)
+    flange = quat_to_matrix(np.array(flow.teach[1])) @ quat_to_matrix(np.array(tool[1][1])).T
+    common = np.sqrt(np.diag(flange @ np.diag(tcp_sigma**2) @ flange.T))
+    fits = flow.prog.get("fits")[:4]
+    centres, sigmas = np.array([f[0] for f in fits]), np.array([f[6] for f in fits])
+    pos, rot = wobjcal.u95(centres, sigmas, common)
+    assert res[4][8] == pytest.approx(pos, rel=2e-3) and res[4][9] == pytest.approx(rot, rel=2e-3)
+    assert pos > wobjcal.u95(centres, sigmas)[0] * 1.05  # the common part counts
 
 
 def test_tcp_calibration_on_a_sphere_and_verification_on_sphere_1():
@@ -456,6 +469,20 @@ def test_a_verification_sphere_off_its_place_fails_the_verification():
     assert 0.7 < float(verify[2]) < 1.3
 
 
+def test_an_abort_closes_the_log():
+    """The operator stops the run and moves PP (abort_at, while sphere 2 is located): the UNDO
+    handlers switch soft servo off and close the log, which ends without an end line;
+    nothing is written."""
+    flow = Flow()
+    flow.ctrl.abort_at = 100.0  # s of simulated time: sphere 1 takes about 90 s
+    flow.run()
+    assert {n: flow.prog.get(n) for n in PERS_NAMES} == flow.before
+    assert flow.ctrl.cell.soft == {} and flow.ctrl.clock.now == pytest.approx(100.0)
+    assert flow.devices and all(d.handle is None for d in flow.devices)
+    tags = [r[:3] for r in flow.log_rows()]
+    assert ["fit", "S1", "centre"] in tags and tags[-1] == ["sphere", "S2", "expected"]
+
+
 @pytest.mark.parametrize(
     "options",
     [{"Points": 3}, {"Points": 10.5}, {"MaxVerify": 0.0}, {"count": 11}],
@@ -510,6 +537,10 @@ def integrator(scen: Scenario = SCENARIO, answers: tuple[str, ...] = ("resOK", "
     ctrl = VirtualController(scenario=scen, seed=1, answers=answers)
     sources = {str(p): p.read_text(encoding="latin-1") for p in [*LIBRARY, INTEGRATOR]}
     return ctrl, ctrl.load_sources(sources, strict=True)
+
+
+def test_the_integrator_is_the_docs_example():
+    assert api_example("scCalibrate (scFlow.mod)") == INTEGRATOR.read_text(encoding="latin-1")
 
 
 def test_the_integrators_targets_are_what_jogging_teaches():
