@@ -519,8 +519,6 @@ def test_tcp_target_out_of_reach_is_a_scenario_error(
 
 # ----------------------------------------------------------------------------- spherecal demo
 
-DEMO_SEED = "2"  # TEMPORARY, as tests/test_demo.py's SEED
-
 
 def fixture_text(old: str, new: str) -> str:
     """The default scenario's file with one line replaced."""
@@ -533,7 +531,7 @@ def fixture_text(old: str, new: str) -> str:
 
 def test_demo_prints_the_dialogue_and_summary_and_writes_the_report(tmp_path: Path, capsys) -> None:
     out = tmp_path / "out"
-    code, text, err = cli(["demo", "--seed", DEMO_SEED, "--out", out], capsys)
+    code, text, err = cli(["demo", "--out", out], capsys)  # the default scenario and seed
     assert (code, err) == (0, "")
     lines = text.splitlines()
     assert "+-- answer: resOK" in lines and "Sphere 4 of 4: probing" in lines

@@ -18,6 +18,7 @@ from spherecal.cell.truth import effective_uframe, model_points
 from spherecal.demo import (
     ANSWERS,
     DEFAULT_SCENARIO,
+    DEFAULT_SEED,
     GOALS,
     PROGRAM,
     DemoRun,
@@ -29,7 +30,6 @@ from spherecal.rapid.errors import RapidError
 from spherecal.report import PLOTS, as_json, write_plots, write_report
 
 SCENARIO = load_scenario(DEFAULT_SCENARIO)
-SEED = 2  # TEMPORARY: seed 1 ends in ERR_SC_WOBJRESID today (/work/wt/demo-findings.md)
 ISSUE_KEYS = {
     "spheres": {"name", "true_centre", "fitted_centre", "error_mm"},
     "tcp": {"true", "calibrated", "error_mm"},
@@ -44,7 +44,7 @@ PNG = b"\x89PNG\r\n\x1a\n"
 @pytest.fixture(scope="module")
 def demo(tmp_path_factory: pytest.TempPathFactory) -> tuple[DemoRun, dict[str, Any], Path]:
     out = tmp_path_factory.mktemp("out")
-    run = run_demo(DEFAULT_SCENARIO, SEED, out)
+    run = run_demo(DEFAULT_SCENARIO, DEFAULT_SEED, out)
     report = json.loads(write_report(run, out).read_text(encoding="utf-8"))
     return run, report, out
 
@@ -74,7 +74,7 @@ def test_report_holds_the_issues_schema(demo) -> None:
         entries = report[key] if key == "spheres" else [report[key]]
         assert entries and all(inner <= set(e) for e in entries), key
     assert isinstance(report["cycle_time_s"], float) and report["cycle_time_s"] > 0
-    assert report["scenario"] == DEFAULT_SCENARIO and report["seed"] == SEED
+    assert report["scenario"] == DEFAULT_SCENARIO and report["seed"] == DEFAULT_SEED
     assert report["mode"] == "contact" and report["log_file"].startswith("HOME:/")
     assert [g["name"] for g in report["goals"]] == [g.name for g in GOALS]
 
@@ -212,14 +212,14 @@ def test_the_pendant_dialogue_is_recorded(demo) -> None:
 
 def test_run_demo_is_quiet_and_repeatable(demo, capsys) -> None:
     run, _, _ = demo
-    again = run_demo(DEFAULT_SCENARIO, SEED, out=None)
+    again = run_demo(DEFAULT_SCENARIO, DEFAULT_SEED, out=None)
     assert capsys.readouterr() == ("", "")
     assert as_json(again) == as_json(run)
 
 
 def test_a_rejected_work_object_is_a_rapid_error() -> None:
     with pytest.raises(RapidError) as exc:
-        run_demo(DEFAULT_SCENARIO, SEED, out=None, answers=("resOK", "resCancel"))
+        run_demo(DEFAULT_SCENARIO, DEFAULT_SEED, out=None, answers=("resOK", "resCancel"))
     assert exc.value.name == "ERR_SC_REJECTED"
 
 
