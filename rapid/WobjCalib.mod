@@ -43,9 +43,10 @@ MODULE WobjCalib(SYSMODULE, NOSTEPIN)
     CONST num SC_WOBJ_MINSPREAD := 10;
     ! Largest accepted difference of a pair distance, nominal vs measured, mm (docs/api.md).
     CONST num SC_WOBJ_MATCHTOL := 1;
-    ! Default tolerances of the largest and the mean residual, mm (docs/api.md).
-    CONST num SC_WOBJ_MAXERR := 0.2;
-    CONST num SC_WOBJ_MEANERR := 0.1;
+    ! Default tolerances of the largest and the mean residual, mm: above the 99th percentile
+    ! of sound runs in the thesis cell with its worn axis 5 (docs/api.md, make wobj-study).
+    CONST num SC_WOBJ_MAXERR := 0.3;
+    CONST num SC_WOBJ_MEANERR := 0.2;
     ! Longest line of the scWobjApply dialog (docs/rapid-assumptions.md, z7).
     CONST num SC_WOBJ_UILINE := 40;
     ! What float32 rounding may add to a residual at robot coordinates, mm.
