@@ -6,7 +6,7 @@ STAMP := $(VENV)/.installed
 # the demo's offline program (checked like the library)
 PROGRAMS := reference/spherecal/programs
 
-.PHONY: demo test lint check bench accuracy repeatability probing-study tcp-study install-check clean
+.PHONY: demo test lint check bench accuracy repeatability probing-study tcp-study wobj-study install-check clean
 
 $(STAMP): pyproject.toml setup.py constraints.txt
 	$(PY) -m venv $(VENV)
@@ -48,6 +48,11 @@ probing-study: $(STAMP)
 # TCP calibration: ours (cup, sphere), the thesis's method and MToolTCPCalib, 500 repeats each
 tcp-study: $(STAMP)
 	$(BIN)/python benchmarks/tcp_study.py
+
+# The whole calibration (spherecal demo's flow), 200 runs per series: work-object errors, u95
+# coverage, the offline program, and which term limits them
+wobj-study: $(STAMP)
+	$(BIN)/python benchmarks/wobj_study.py
 
 install-check:
 	tools/install_check.sh $(PY)

@@ -239,7 +239,10 @@ class Demo:
         home: Path,
         answers: Sequence[str],
         echo: Callable[[str], None] | None,
+        options: dict[str, Any] | None = None,
     ) -> None:
+        """``options``: more optional arguments of scCalibrate (e.g. a study's MaxErr)."""
+        self.options = dict(options or {})
         if scenario.fixture is None:
             raise ScenarioError(f"{scenario.source}: no [fixture]: the demo calibrates one")
         if scenario.cup is None:
@@ -325,6 +328,7 @@ class Demo:
             ContactRadius=self.contact_radius(),
             Settle=s.motion.probe_settle,
             Fits=fits,
+            **self.options,
         )
         return res.outputs
 
