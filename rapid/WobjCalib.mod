@@ -81,8 +81,8 @@ MODULE WobjCalib(SYSMODULE, NOSTEPIN)
         num meanErr;
         ! the sphere (1..count) with maxErr
         num maxIndex;
-        ! 95 % bound of the position error over the spheres, mm, and of the rotation, deg;
-        ! -1: unknown (no \Sigma)
+        ! 95 % bound of the position error over the spheres, mm, and of the rotation, deg,
+        ! from \Sigma and the residuals; -1: unknown (a negative sigma)
         num u95Pos;
         num u95Rot;
         ! spheres used; 0: no result
@@ -132,6 +132,7 @@ MODULE WobjCalib(SYSMODULE, NOSTEPIN)
         VAR num accMax;
         VAR num accMean;
         VAR pos common := [0, 0, 0];
+        VAR num s2Fit := 0;
 
         scWobjBookErrors;
         IF Present(MaxErr) tolMax := MaxErr;
@@ -161,7 +162,9 @@ MODULE WobjCalib(SYSMODULE, NOSTEPIN)
         Change one, Count, res;
         res.u95Pos := -1;
         res.u95Rot := -1;
-        IF Present(Sigma) Uncertainty Measured, Sigma, common, Count, res;
+        IF Present(Sigma) s2Fit := FitVariance(Sigma, common, Count);
+        IF s2Fit >= 0 Uncertainty Measured, s2Fit, SumSquares(res.frame, one, two, Count),
+            common, Count, res;
         res.count := Count;
         Result := res;
     ENDPROC
@@ -311,31 +314,49 @@ MODULE WobjCalib(SYSMODULE, NOSTEPIN)
         res.rotDeg := 2 * ATan2(VectMagn([rel.rot.q2, rel.rot.q3, rel.rot.q4]), Abs(rel.rot.q1));
     ENDPROC
 
-    ! u95Pos, u95Rot of the linearised rigid fit (docs/api.md, WobjCalib, Uncertainty): pooled
-    ! isotropic s2 of the Sigma entries, Cov(w) = s2 M^-1, Cov_i = (s2/n) I + diag(common^2)
-    ! + [p_i]x Cov(w) [p_i]x^T about the centroid. Unknown (left -1) when a sigma is negative.
-    LOCAL PROC Uncertainty(pos Measured{*}, pos Sigma{*}, pos common, num n,
-        INOUT scwobjres res)
+    ! Pooled isotropic variance mean((sx^2 + sy^2 + sz^2) / 3) of Sigma{1..n}, mm^2; -1
+    ! (unknown) when a sigma or common is negative (scsphfit.sigma -1: no redundancy).
+    LOCAL FUNC num FitVariance(pos Sigma{*}, pos common, num n)
         VAR num s2 := 0;
+
+        IF common.x < 0 OR common.y < 0 OR common.z < 0 RETURN -1;
+        FOR i FROM 1 TO n DO
+            IF Sigma{i}.x < 0 OR Sigma{i}.y < 0 OR Sigma{i}.z < 0 RETURN -1;
+            s2 := s2 + DotProd(Sigma{i}, Sigma{i}) / 3;
+        ENDFOR
+        RETURN s2 / n;
+    ENDFUNC
+
+    ! u95Pos, u95Rot of the linearised rigid fit (docs/api.md, WobjCalib, Uncertainty): s2 the
+    ! larger of s2Fit (known) and the residual variance sumSq / (3n - 6) (estimated, with
+    ! 3n - 6 degrees of freedom), Cov(w) = s2 M^-1, Cov_i = (s2/n) I + diag(common^2)
+    ! + [p_i]x Cov(w) [p_i]x^T about the centroid.
+    LOCAL PROC Uncertainty(pos Measured{*}, num s2Fit, num sumSq, pos common, num n,
+        INOUT scwobjres res)
+        VAR num dof;
+        VAR num s2;
         VAR pos c := [0, 0, 0];
         VAR num covW{3, 3};
         VAR num cov{3, 3};
         VAR num bound;
 
-        IF common.x < 0 OR common.y < 0 OR common.z < 0 RETURN;
+        dof := 3 * n - 6;
+        s2 := sumSq / dof;
+        IF s2Fit >= s2 THEN
+            ! the fits' variance is known: no widening
+            s2 := s2Fit;
+            dof := 0;
+        ENDIF
         FOR i FROM 1 TO n DO
-            IF Sigma{i}.x < 0 OR Sigma{i}.y < 0 OR Sigma{i}.z < 0 RETURN;
-            s2 := s2 + DotProd(Sigma{i}, Sigma{i}) / 3;
             c := c + Measured{i};
         ENDFOR
-        s2 := s2 / n;
         c := (1 / n) * c;
         RotationCov Measured, c, n, s2, covW;
-        res.u95Rot := DEGPERRAD * Bound95(covW, Z95);
+        res.u95Rot := DEGPERRAD * Bound95(covW, Z95, dof, 0);
         res.u95Pos := 0;
         FOR i FROM 1 TO n DO
             PointCov Measured{i} - c, covW, s2 / n, common, cov;
-            bound := Bound95(cov, ZPOINTS{n});
+            bound := Bound95(cov, ZPOINTS{n}, dof, DotProd(common, common));
             IF bound > res.u95Pos res.u95Pos := bound;
         ENDFOR
     ENDPROC
@@ -399,12 +420,17 @@ MODULE WobjCalib(SYSMODULE, NOSTEPIN)
     ENDPROC
 
     ! Bound b with P(|e| <= b) ~ the normal quantile z's probability for e ~ N(0, S): |e|^2
-    ! moment-matched to g chi2(h), h = tr(S)^2 / tr(S^2), Wilson-Hilferty quantile.
-    LOCAL FUNC num Bound95(num s{*,*}, num z)
+    ! moment-matched to g chi2(h), h = tr(S)^2 / tr(S^2). dof > 0: S less a part of trace
+    ! known is an estimated variance with dof degrees of freedom, |e|^2 / tr(S) ~ F(h, dof')
+    ! with Satterthwaite's dof' = dof (tr / (tr - known))^2, quantile by Paulson's cube-root
+    ! approximation; dof = 0: S known, its limit (Wilson-Hilferty). Positive denominator for
+    ! dof' >= 3 and z <= 2.6 (ZPOINTS).
+    LOCAL FUNC num Bound95(num s{*,*}, num z, num dof, num known)
         VAR num tr := 0;
         VAR num tr2 := 0;
         VAR num a;
-        VAR num w;
+        VAR num b := 0;
+        VAR num x;
 
         FOR i FROM 1 TO 3 DO
             tr := tr + s{i, i};
@@ -414,8 +440,11 @@ MODULE WobjCalib(SYSMODULE, NOSTEPIN)
         ENDFOR
         IF NOT tr > 0 RETURN 0;
         a := 2 * tr2 / (9 * tr * tr);
-        w := 1 - a + z * Sqrt(a);
-        RETURN Sqrt(tr * w * w * w);
+        IF dof > 0 b := 2 / (9 * dof) * ((tr - known) / tr) * ((tr - known) / tr);
+        x := (1 - a) * (1 - b) + z * Sqrt(a * (1 - b) * (1 - b) + b * (1 - a) * (1 - a)
+            - z * z * a * b);
+        x := x / ((1 - b) * (1 - b) - z * z * b);
+        RETURN Sqrt(tr * x * x * x);
     ENDFUNC
 
     ! Write Result.frame into WObj's uframe (or oframe) after the operator accepted it on the

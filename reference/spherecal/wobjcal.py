@@ -117,15 +117,21 @@ def worst_pair(nominal: ArrayLike, measured: ArrayLike) -> tuple[int, int, float
     return best
 
 
-def bound95(cov: ArrayLike, z: float) -> float:
+def bound95(cov: ArrayLike, z: float, dof: float = 0.0, known: float = 0.0) -> float:
     """b with P(|e| <= b) ~ Phi(z) for e ~ N(0, cov): |e|^2 moment-matched to a scaled
-    chi-square with h = tr^2 / tr(S^2) degrees of freedom, Wilson-Hilferty quantile."""
+    chi-square with h = tr^2 / tr(S^2) degrees of freedom. With dof > 0 the part of cov beyond
+    the trace ``known`` is an estimated variance with dof degrees of freedom (Satterthwaite:
+    dof (tr / (tr - known))^2 for the whole): then |e|^2 / tr ~ F(h, dof), whose quantile is
+    Paulson's cube-root approximation; dof = 0 (known cov) is its Wilson-Hilferty limit."""
     s = np.asarray(cov, dtype=np.float64)
     tr = float(np.trace(s))
     if tr <= 0:
         return 0.0
     a = 2.0 * float(np.sum(s * s)) / (9.0 * tr * tr)
-    return float(np.sqrt(tr * (1.0 - a + z * np.sqrt(a)) ** 3))
+    b = 0.0 if dof <= 0 else 2.0 / (9.0 * dof) * ((tr - known) / tr) ** 2
+    root = np.sqrt(a * (1.0 - b) ** 2 + b * (1.0 - a) ** 2 - z * z * a * b)
+    x = ((1.0 - a) * (1.0 - b) + z * root) / ((1.0 - b) ** 2 - z * z * b)
+    return float(np.sqrt(tr * x**3))
 
 
 def _skew(p: FloatArray) -> FloatArray:
@@ -133,26 +139,38 @@ def _skew(p: FloatArray) -> FloatArray:
 
 
 def u95(
-    measured: ArrayLike, sigma: ArrayLike, common_sigma: ArrayLike = (0.0, 0.0, 0.0)
+    measured: ArrayLike,
+    sigma: ArrayLike | None,
+    resid_ss: float,
+    common_sigma: ArrayLike = (0.0, 0.0, 0.0),
 ) -> tuple[float, float]:
     """(u95Pos mm, u95Rot deg) of the linearised rigid fit; (-1, -1) if a sigma is negative.
 
-    Pooled isotropic variance s2 of the sigma entries; about the centroid, Cov(t) = s2/n I +
-    diag(common^2), Cov(w) = s2 M^-1 with M = sum(|p|^2 I - p p^T); the error at point i is
-    t + w x p_i. u95Pos bounds the largest error over the points (Bonferroni: each at
-    1 - 0.05/n), u95Rot the rotation angle |w|.
+    s2 is the larger of the pooled isotropic variance of the sigma entries (0 without sigma)
+    and the fit's own residual variance resid_ss / (3n - 6) (the sum of the squared residual
+    distances over its degrees of freedom), which also sees errors shared by the points of one
+    sphere; the residual one counts as estimated (Student/F widening with 3n - 6 dof). About
+    the centroid, Cov(t) = s2/n I + diag(common^2), Cov(w) = s2 M^-1 with M = sum(|p|^2 I -
+    p p^T); the error at point i is t + w x p_i. u95Pos bounds the largest error over the
+    points (Bonferroni: each at 1 - 0.05/n), u95Rot the rotation angle |w|.
     """
-    m, s, c = (np.asarray(v, dtype=np.float64) for v in (measured, sigma, common_sigma))
+    m, c = (np.asarray(v, dtype=np.float64) for v in (measured, common_sigma))
+    s = np.zeros_like(m) if sigma is None else np.asarray(sigma, dtype=np.float64)
     if (s < 0).any() or (c < 0).any():
         return -1.0, -1.0
     n = len(m)
-    s2 = float(np.mean(np.sum(s * s, axis=1) / 3.0))
+    dof = 3.0 * n - 6.0
+    s2, est_dof = resid_ss / dof, dof
+    s2_fit = float(np.mean(np.sum(s * s, axis=1) / 3.0))
+    if s2_fit >= s2:
+        s2, est_dof = s2_fit, 0.0
     p = m - m.mean(axis=0)
     big_m = sum(float(q @ q) * np.eye(3) - np.outer(q, q) for q in p)
     cov_w = s2 * np.linalg.inv(big_m)
     cov_t = s2 / n * np.eye(3) + np.diag(c * c)
-    pos = max(bound95(cov_t + _skew(q) @ cov_w @ _skew(q).T, Z_POINTS[n - 1]) for q in p)
-    return pos, float(np.degrees(bound95(cov_w, Z95)))
+    z, known = Z_POINTS[n - 1], float(c @ c)
+    pos = max(bound95(cov_t + _skew(q) @ cov_w @ _skew(q).T, z, est_dof, known) for q in p)
+    return pos, float(np.degrees(bound95(cov_w, Z95, est_dof)))
 
 
 def correct(
@@ -185,7 +203,7 @@ def correct(
     old = oframe if correct_oframe else uframe
     centre = one.mean(axis=0)
     shift = fit.frame.apply(centre) - old.apply(centre)
-    pos, rot = (-1.0, -1.0) if sigma is None else u95(m, sigma, common_sigma)
+    pos, rot = u95(m, sigma, float(dist @ dist), common_sigma)
     return Correction(
         fit.frame,
         old,

@@ -2,7 +2,8 @@
 reading of DefAccFrame, every refusal, and scWobjApply's pendant acceptance.
 
 scWobjCorrect computes in num (float32); the parity test bounds its difference from the float64
-reference by what float32 rounding of points at robot coordinates allows. Every refusal must
+reference by what float32 rounding of points at robot coordinates allows (for the bounds that
+the residuals carry: the rounding of each residual against their size). Every refusal must
 leave the caller's Result as it was.
 """
 
@@ -39,6 +40,8 @@ DISPLACE = Frame(
     np.array([2.0, -2.5, 1.2]),
 )
 SIGMA = [[0.01, 0.012, 0.015]] * 4
+# float32 spacing at robot coordinates (below 2000 mm): what rounding may move a residual by
+ULP = float(np.spacing(np.float32(2000.0)))
 # a caller's earlier result (values exact in num): a refusal must leave it as it is
 EARLIER = [
     [[1.0, 2.0, 3.0], [1.0, 0.0, 0.0, 0.0]],
@@ -205,18 +208,46 @@ def test_parity_with_the_numpy_reference(seed: int, n: int, noise: float, oframe
     one, two = (cad, UFRAME.inverse().apply(measured)) if oframe else (OFRAME.apply(cad), measured)
     dist = np.linalg.norm(ref.frame.apply(one) - two, axis=1)
     assert dist[int(res[7]) - 1] > ref.max_err - 5e-4
-    assert res[8] == pytest.approx(ref.u95_pos, rel=1e-5)
-    assert res[9] == pytest.approx(ref.u95_rot, rel=1e-5)
+    assert_bounds(res, measured, sigma, common, ref.frame.apply(one) - two)
     assert res[3] == pytest.approx(ref.trans_mm, abs=5e-4)
 
 
-def test_without_sigma_the_bounds_are_unknown():
+def assert_bounds(res: list, measured, sigma, common, resid: np.ndarray) -> None:
+    """RAPID's u95 against the reference's at the reference's residuals: 1E-5 relative, plus,
+    when the residual variance carries the bounds, the most that rounding each of the 3n
+    residual components by ULP / 2 changes their root sum of squares by, relative."""
+    n = len(measured)
+    ss = float(np.sum(resid * resid))
+    pos, rot = wobjcal.u95(measured, sigma, ss, common)
+    s2_fit = 0.0 if sigma is None else float(np.mean(np.square(sigma)))
+    rel = 1e-5 + (ULP / 2 * np.sqrt(3 * n / ss) if ss / (3 * n - 6) > s2_fit else 0.0)
+    assert res[8] == pytest.approx(pos, rel=rel)
+    assert res[9] == pytest.approx(rot, rel=rel)
+
+
+def test_a_negative_sigma_makes_the_bounds_unknown():
+    """A fit without redundancy (scsphfit.sigma -1) gives no bound, not a residual one."""
     _, prog = harness()
-    res = correct(prog)
-    assert res[8] == -1 and res[9] == -1 and res[10] == 4
-    # a fit without redundancy (scsphfit.sigma -1) makes them unknown too
     res = correct(prog, Sigma=[[0.01] * 3, [-1.0] * 3, [0.01] * 3, [0.01] * 3])
-    assert res[8] == -1 and res[9] == -1
+    assert res[8] == -1 and res[9] == -1 and res[10] == 4
+
+
+@pytest.mark.parametrize("n", [3, 4])
+@pytest.mark.parametrize("with_sigma", [False, True])
+def test_an_offset_per_sphere_carries_the_bounds_by_the_residuals(n, with_sigma):
+    """Centres off by 0.08 mm each (what the fits' sigma cannot see): the residual variance
+    carries the bounds, without \\Sigma too, as in the reference; they exceed the sigma-only
+    bounds several times."""
+    m = measured_of(noise=0.08, seed=7)[:n]
+    sigma = np.array(SIGMA[:n]) if with_sigma else None
+    _, prog = harness()
+    options = {"Sigma": SIGMA[:n]} if with_sigma else {}
+    res = correct(prog, CAD[:n], m, n, MaxErr=1.0, MeanErr=1.0, **options)
+    ref = wobjcal.correct(CAD[:n], m, UFRAME, OFRAME, sigma=sigma, max_err=1.0, mean_err=1.0)
+    resid = ref.frame.apply(OFRAME.apply(CAD[:n])) - m
+    assert_bounds(res, m, sigma, [0.0] * 3, resid)
+    sigma_only = wobjcal.u95(m, SIGMA[:n], 0.0)
+    assert res[8] > 2 * sigma_only[0] and res[9] > 2 * sigma_only[1]
 
 
 def patched(monkeypatch, change) -> None:
