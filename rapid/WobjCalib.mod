@@ -118,7 +118,8 @@ MODULE WobjCalib(SYSMODULE, NOSTEPIN)
     ! The corrected frame of WObj (read only) from Nominal{1..Count} (object frame) and
     ! Measured{1..Count} (world), checked; Result is written only when every check passed.
     ! \Sigma: 1-sigma of each measured centre (scsphfit.sigma); \CommonSigma: 1-sigma (world
-    ! axes) of an error common to all centres (the TCP's). Tolerances in mm.
+    ! axes) of an error common to all centres (the TCP's). Tolerances in mm. The u95 bounds use
+    ! the larger of \Sigma's variance and the fit's residual one (also without \Sigma).
     PROC scWobjCorrect(wobjdata WObj, pos Nominal{*}, pos Measured{*}, num Count,
         INOUT scwobjres Result \pos Sigma{*} \pos CommonSigma \switch OFrame \num MaxErr
         \num MeanErr \num MatchTol \num MinSpread)

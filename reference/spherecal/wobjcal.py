@@ -149,7 +149,7 @@ def u95(
     s2 is the larger of the pooled isotropic variance of the sigma entries (0 without sigma)
     and the fit's own residual variance resid_ss / (3n - 6) (the sum of the squared residual
     distances over its degrees of freedom), which also sees errors shared by the points of one
-    sphere; the residual one counts as estimated (Student/F widening with 3n - 6 dof). About
+    sphere; the residual one counts as estimated (F widening, 3n - 6 dof). About
     the centroid, Cov(t) = s2/n I + diag(common^2), Cov(w) = s2 M^-1 with M = sum(|p|^2 I -
     p p^T); the error at point i is t + w x p_i. u95Pos bounds the largest error over the
     points (Bonferroni: each at 1 - 0.05/n), u95Rot the rotation angle |w|.

@@ -215,14 +215,19 @@ def test_parity_with_the_numpy_reference(seed: int, n: int, noise: float, oframe
 def assert_bounds(res: list, measured, sigma, common, resid: np.ndarray) -> None:
     """RAPID's u95 against the reference's at the reference's residuals: 1E-5 relative, plus,
     when the residual variance carries the bounds, the most that rounding each of the 3n
-    residual components by ULP / 2 changes their root sum of squares by, relative."""
-    n = len(measured)
+    residual components by ULP / 2 changes their root sum of squares by, relative. Within
+    that rounding of a tie between the two variances, either choice is right."""
+    n, dof = len(measured), 3 * len(measured) - 6
     ss = float(np.sum(resid * resid))
-    pos, rot = wobjcal.u95(measured, sigma, ss, common)
+    slack = ULP / 2 * np.sqrt(3 * n / ss)
     s2_fit = 0.0 if sigma is None else float(np.mean(np.square(sigma)))
-    rel = 1e-5 + (ULP / 2 * np.sqrt(3 * n / ss) if ss / (3 * n - 6) > s2_fit else 0.0)
-    assert res[8] == pytest.approx(pos, rel=rel)
-    assert res[9] == pytest.approx(rot, rel=rel)
+    tie = abs(ss / dof - s2_fit) <= 2 * slack * ss / dof
+    choices = [ss] + ([s2_fit * dof * (1 - 1e-9), s2_fit * dof * (1 + 1e-9)] if tie else [])
+    rel = 1e-5 + (slack if tie or ss / dof > s2_fit else 0.0)
+    assert any(
+        res[8] == pytest.approx(pos, rel=rel) and res[9] == pytest.approx(rot, rel=rel)
+        for pos, rot in (wobjcal.u95(measured, sigma, c, common) for c in choices)
+    ), (res[8:10], wobjcal.u95(measured, sigma, ss, common))
 
 
 def test_a_negative_sigma_makes_the_bounds_unknown():
