@@ -12,7 +12,9 @@ MODULE WobjCalib(SYSMODULE, NOSTEPIN)
     ! Public (docs/api.md, section WobjCalib):
     !   scWobjCheckNominal Nominal, Count [\MinSpread]      before any motion
     !   scWobjCorrect WObj, Nominal, Measured, Count, Result [\Sigma] [\CommonSigma] [\OFrame]
-    !       [\MaxErr] [\MeanErr] [\MatchTol] [\MinSpread]
+    !       [\MaxErr] [\MeanErr] [\MatchTol] [\MinSpread] [\Diagnosis]
+    !       \Diagnosis: on ERR_SC_FRAMECHECK / ERR_SC_WOBJRESID the rejected frame and its
+    !       residuals (maxErr, meanErr, maxIndex, oframe, inverted; count 0: no result)
     !   scWobjWorstPair Nominal, Measured, Count, First, Second, Diff
     !       the pair whose distance differs most between the sets (for ERR_SC_MISMATCH)
     !   scWobjApply Result, WObj, Backup                     pendant old/new/shift, OK -> write
@@ -25,8 +27,8 @@ MODULE WobjCalib(SYSMODULE, NOSTEPIN)
     ! Errors RAISEd to the caller (booked on first use; Result is unchanged after any):
     !   ERR_SC_BADARG     (LinAlgQR) Count not an integer, above an array or above
     !                     SC_WOBJ_MAXPTS; a tolerance <= 0; WObj held by the robot or moved by
-    !                     a unit; \CommonSigma without \Sigma; scWobjApply: a Result made for
-    !                     another frame than WObj's
+    !                     a unit (robhold, NOT ufprog, ufmec not ""); \CommonSigma without
+    !                     \Sigma; scWobjApply: a Result made for another frame than WObj's
     !   ERR_SC_FEWSPHERES fewer than 3 spheres (Count; scWobjApply: Result.count)
     !   ERR_SC_COLLINEAR  every nominal centre within MinSpread of one line
     !   ERR_SC_MISMATCH   a pair's distance differs by more than MatchTol between the nominal
@@ -119,10 +121,11 @@ MODULE WobjCalib(SYSMODULE, NOSTEPIN)
     ! The corrected frame of WObj (read only) from Nominal{1..Count} (object frame) and
     ! Measured{1..Count} (world), checked; Result is written only when every check passed.
     ! \Sigma: 1-sigma of each measured centre (scsphfit.sigma); \CommonSigma: 1-sigma (world
-    ! axes) of an error common to all centres (the TCP's). Tolerances in mm.
+    ! axes) of an error common to all centres (the TCP's). Tolerances in mm. \Diagnosis: on
+    ! ERR_SC_FRAMECHECK or ERR_SC_WOBJRESID it gets the refused frame and residuals, count 0.
     PROC scWobjCorrect(wobjdata WObj, pos Nominal{*}, pos Measured{*}, num Count,
         INOUT scwobjres Result \pos Sigma{*} \pos CommonSigma \switch OFrame \num MaxErr
-        \num MeanErr \num MatchTol \num MinSpread)
+        \num MeanErr \num MatchTol \num MinSpread \INOUT scwobjres Diagnosis)
         VAR robtarget one{SC_WOBJ_MAXPTS};
         VAR robtarget two{SC_WOBJ_MAXPTS};
         VAR scwobjres res;
@@ -141,7 +144,7 @@ MODULE WobjCalib(SYSMODULE, NOSTEPIN)
         IF Present(MinSpread) spread := MinSpread;
         IF Present(CommonSigma) common := CommonSigma;
         IF (NOT tolMax > 0) OR (NOT tolMean > 0) OR (NOT tolMatch > 0) RAISE ERR_SC_BADARG;
-        IF WObj.robhold OR (NOT WObj.ufprog) RAISE ERR_SC_BADARG;
+        IF WObj.robhold OR (NOT WObj.ufprog) OR WObj.ufmec <> "" RAISE ERR_SC_BADARG;
         IF Present(CommonSigma) AND (NOT Present(Sigma)) RAISE ERR_SC_BADARG;
         CheckCount Count, Dim(Nominal, 1);
         IF Count > Dim(Measured, 1) RAISE ERR_SC_BADARG;
@@ -155,6 +158,10 @@ MODULE WobjCalib(SYSMODULE, NOSTEPIN)
         res.frame := DefAccFrame(one, two, Count, accMax, accMean);
         ChooseReading one, two, Count, res;
         Residuals one, two, Count, res;
+        IF Present(Diagnosis) THEN
+            Diagnosis := res;
+            Diagnosis.count := 0;
+        ENDIF
         IF res.meanErr > accMax + ROUNDTOL RAISE ERR_SC_FRAMECHECK;
         IF res.maxErr > tolMax OR res.meanErr > tolMean RAISE ERR_SC_WOBJRESID;
         res.old := WObj.uframe;

@@ -13,7 +13,7 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
     !   scCalibrate Tool, ToolBackup, WObj, WObjBackup, Nominal, Count, Teach, Result
     !       [\TcpStart] [\TcpCup] [\Soft] | [\ZeroForce] | [\Contact] [\VerifyAt] [\Points]
     !       [\ContactRadius] [\Settle] [\MaxErr] [\MeanErr] [\MaxVerify] [\OFrame] [\LogDir]
-    !       [\Fits]
+    !       [\Fits] [\LogFile] [\LocSoftness]
     !   scFlowBookErrors   books ERR_SC_VERIFY and the errors of every module it calls
     !   RECORD scflowres   tcpDone, tcp, tcpMaxErr, spheres, wobj, verifyCentre, verifyErr,
     !                      cycleTime, logFile
@@ -24,7 +24,9 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
     ! Transaction: Tool, ToolBackup, WObj and WObjBackup are written only at the end, after
     ! every check passed and the operator accepted the work object (and, with \TcpStart, the
     ! TCP before it): the spheres are probed with a scratch copy of the tool that holds the
-    ! accepted TCP. A run that fails leaves all four as they were.
+    ! accepted TCP. Tool is written right after WObj, nothing that can fail in between; an
+    ! error or an abort (UNDO) after the dialog began sets all four back to their values
+    ! before it. A run that fails or is aborted leaves all four as they were.
     !
     ! Safety: the robot starts where it stands and moves stiff, straight up or down to a
     ! horizontal travel plane SC_FLOW_LIFT above the highest sphere reference (and TcpStart),
@@ -36,18 +38,23 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
     !   ERR_SC_VERIFY     the verification sphere, probed in the corrected work object, lies
     !                     more than MaxVerify from VerifyAt (nothing shown or written)
     !   ERR_SC_BADARG     (LinAlgQR) an argument out of range, before any motion: Points not
-    !                     an integer 4..SC_PRB_MAXPTS, ContactRadius or MaxVerify <= 0, Teach's
-    !                     tool z not down, Fits shorter than Count, LogDir too long
+    !                     an integer 4..SC_PRB_MAXPTS, Count not an integer 1..Dim(Nominal),
+    !                     ContactRadius or MaxVerify <= 0, Teach's tool z not down, Fits
+    !                     shorter than Count, LogDir too long, WObj held by the robot or moved
+    !                     by a unit (robhold TRUE, ufprog FALSE or ufmec not "")
     !   ERR_SC_REJECTED   (LinAlgQR) the operator answered Cancel to the TCP or work object
     !   Every error of the called routines passes on unchanged: scWobjCheckNominal and
     !   scWobjCorrect (ERR_SC_COLLINEAR, ERR_SC_MISMATCH, ERR_SC_WOBJRESID, ...), scLocateSphere
     !   and ProbeSphere (ERR_SC_NOCONTACT: a sphere missing, ...), scFitSphere, the TCP
     !   calibration, the motion instructions and the files (ERR_FILEOPEN: no log, no motion).
+    !   A failed correction is explained first: the log's corr,fail or corr,pair line and
+    !   "Check sphere ..." on the pendant (docs/log-format.md).
 
     ! The library's version (pyproject.toml's; tests/rapid_lib/test_flow.py keeps them equal).
     CONST string SC_VERSION := "0.1.0";
     ! Default \MaxVerify, mm: the correction's goal at the program's targets (0.1 mm) plus the
-    ! 95 % spread of one probed centre (0.21 mm; docs/api.md, scCalibrate, Verification).
+    ! 95 % spread of one probed centre (0.21 mm; docs/api.md, scCalibrate, Verification),
+    ! added linearly and rounded down to 0.3.
     CONST num SC_FLOW_MAXVERIFY := 0.3;
     ! Default \Points: touches per sphere (docs/probing.md measures the modes with 8).
     CONST num SC_FLOW_POINTS := 8;
@@ -117,6 +124,8 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
         num maxVerify;
         pos verifyAt;
         num zTravel;
+        ! 0: VerifyAt is no reference sphere; i: it is Nominal{i} (within SC_WOBJ_MATCHTOL)
+        num verifyOf;
     ENDRECORD
 
     ! Book ERR_SC_VERIFY and the errors of the modules scCalibrate calls when still -1
@@ -124,19 +133,21 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
     PROC scFlowBookErrors()
         IF ERR_SC_VERIFY = -1 BookErrNo ERR_SC_VERIFY;
         scTcpBookErrors;
+        scLocBookErrors;
         scWobjBookErrors;
     ENDPROC
 
     ! The whole calibration (docs/api.md, scCalibrate): Nominal{1..Count} the CAD centres of
     ! the reference spheres in WObj's object frame; Teach a taught robtarget giving the tool
     ! orientation (z down) and configuration; Result gets the outcome, on an error it is left
-    ! as it was.
+    ! as it was; \LogFile gets the log's name as soon as it is open (also for an error).
     PROC scCalibrate(PERS tooldata Tool, PERS tooldata ToolBackup, PERS wobjdata WObj,
         PERS wobjdata WObjBackup, pos Nominal{*}, num Count, robtarget Teach,
         INOUT scflowres Result \robtarget TcpStart \switch TcpCup \switch Soft
         | switch ZeroForce | VAR signaldi Contact \pos VerifyAt \num Points
         \num ContactRadius \num Settle \num MaxErr \num MeanErr \num MaxVerify
-        \switch OFrame \string LogDir \INOUT scsphfit Fits{*})
+        \switch OFrame \string LogDir \INOUT scsphfit Fits{*} \INOUT string LogFile
+        \num LocSoftness)
         VAR iodev log;
         ! TRUE while the log is open
         VAR bool bLog := FALSE;
@@ -147,12 +158,18 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
         ! the TCP's 1-sigma per world axis, common to every measured centre
         VAR pos sigmaTcp := [0, 0, 0];
         VAR clock clk;
+        ! Tool, ToolBackup, WObj, WObjBackup before the work object's dialog, and TRUE from
+        ! then until the run is complete: the error and abort paths set all four back
+        VAR tooldata keepTool{2};
+        VAR wobjdata keepWobj{2};
+        VAR bool bApplying := FALSE;
 
         scFlowBookErrors;
         ClkReset clk;
         ClkStart clk;
         OpenLog log, bLog, res.logFile \LogDir?LogDir;
-        LogHeader log, Tool, WObj;
+        IF Present(LogFile) LogFile := res.logFile;
+        LogHeader log, Tool, WObj, Teach;
         phase := "arguments";
         ResolveArgs arg, WObj, Nominal, Count, Teach \TcpStart?TcpStart \Soft?Soft
             \Contact?Contact \VerifyAt?VerifyAt \Points?Points \ContactRadius?ContactRadius
@@ -174,37 +191,62 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
         ENDIF
         phase := "spheres";
         MeasureAll WObj, Nominal, Count, Teach, arg, log, sigmaTcp, phase, res \Contact?Contact
-            \Settle?Settle \MaxErr?MaxErr \MeanErr?MeanErr \OFrame?OFrame \Fits?Fits;
+            \Settle?Settle \MaxErr?MaxErr \MeanErr?MeanErr \OFrame?OFrame \Fits?Fits
+            \LocSoftness?LocSoftness;
         phase := "verification";
-        Verify WObj, Teach, arg, log, res \Contact?Contact \Settle?Settle;
+        Verify WObj, Teach, arg, log, res \Contact?Contact \Settle?Settle
+            \LocSoftness?LocSoftness;
         Lift arg.zTravel;
         phase := "acceptance";
         ClkStop clk;
+        keepTool := [Tool, ToolBackup];
+        keepWobj := [WObj, WObjBackup];
+        bApplying := TRUE;
         Accept Tool, ToolBackup, WObj, WObjBackup, log, clk, res;
         Close log;
         bLog := FALSE;
+        bApplying := FALSE;
         Result := res;
     ERROR
-        ! the log gets the error and the step and is closed; Tool and WObj are unchanged and
-        ! soft servo is off (the called routines switch it off on every exit); the error goes on
+        ! the log gets the error and the step and is closed; Tool and WObj are as they were
+        ! (set back if the dialog had begun) and soft servo is off (the called routines
+        ! switch it off on every exit); the error goes on
+        IF bApplying RollBack Tool, ToolBackup, WObj, WObjBackup, keepTool, keepWobj, log, bLog;
         CloseOnError log, bLog, phase, ERRNO;
         RAISE;
     UNDO
-        ! aborted (PP moved): close the log
-        IF bLog Close log;
+        ! aborted (PP moved): the four set back if the dialog had begun, the log's abort line
+        IF bApplying RollBack Tool, ToolBackup, WObj, WObjBackup, keepTool, keepWobj, log, bLog;
+        IF bLog THEN
+            Write log, "end,ABORT," + phase;
+            Close log;
+        ENDIF
+    ENDPROC
+
+    ! Tool, ToolBackup, WObj and WObjBackup set back to their values before the work object's
+    ! dialog (Keep), and a restore line in the log while it is open.
+    LOCAL PROC RollBack(PERS tooldata Tool, PERS tooldata ToolBackup, PERS wobjdata WObj,
+        PERS wobjdata WObjBackup, tooldata KeepTool{*}, wobjdata KeepWobj{*}, VAR iodev Log,
+        bool IsOpen)
+        Tool := KeepTool{1};
+        ToolBackup := KeepTool{2};
+        WObj := KeepWobj{1};
+        WObjBackup := KeepWobj{2};
+        IF IsOpen Write Log, "restore,tool,wobj";
     ENDPROC
 
     ! The operator's answer to the correction (scWobjApply: OK writes WObj and WObjBackup,
-    ! Cancel raises ERR_SC_REJECTED); then the accepted TCP into Tool (ToolBackup first), the
-    ! summary on the pendant and the log's last line.
+    ! Cancel raises ERR_SC_REJECTED); at once the accepted TCP into Tool (ToolBackup first),
+    ! nothing that can fail in between; then the summary on the pendant and the log's end.
     LOCAL PROC Accept(PERS tooldata Tool, PERS tooldata ToolBackup, PERS wobjdata WObj,
         PERS wobjdata WObjBackup, VAR iodev Log, VAR clock Clk, INOUT scflowres Res)
+        IF Res.tcpDone TPWrite "OK also writes the TCP";
         scWobjApply Res.wobj, WObj, WObjBackup;
-        Write Log, "answer,wobj,OK";
         IF Res.tcpDone THEN
             ToolBackup := Tool;
             Tool.tframe.trans := Res.tcp;
         ENDIF
+        Write Log, "answer,wobj,OK";
         Res.cycleTime := ClkRead(Clk);
         Report Res;
         Write Log, "end,OK," + NumToStr(Res.cycleTime, 1);
@@ -218,10 +260,13 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
         VAR robtarget pRef;
         VAR pos axis;
 
-        arg := [DEFAULT_RC, SC_FLOW_POINTS, MODE_ZEROFORCE, SC_FLOW_MAXVERIFY, Nominal{1}, 0];
+        arg := [DEFAULT_RC, SC_FLOW_POINTS, MODE_ZEROFORCE, SC_FLOW_MAXVERIFY, Nominal{1}, 0, 1];
+        ! a work object the flow can place in world before any motion: fixed, programmed
+        IF WObj.robhold OR (NOT WObj.ufprog) OR WObj.ufmec <> "" RAISE ERR_SC_BADARG;
         IF Present(Soft) arg.mode := MODE_SOFT;
         IF Present(Contact) arg.mode := MODE_CONTACT;
         IF Present(VerifyAt) arg.verifyAt := VerifyAt;
+        IF Present(VerifyAt) arg.verifyOf := 0;
         IF Present(Points) arg.points := Points;
         IF Present(ContactRadius) arg.rc := ContactRadius;
         IF Present(MaxVerify) arg.maxVerify := MaxVerify;
@@ -229,6 +274,9 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
             RAISE ERR_SC_BADARG;
         IF (NOT arg.rc > 0) OR (NOT arg.maxVerify > 0) RAISE ERR_SC_BADARG;
         IF Count <> Trunc(Count) OR Count < 1 OR Count > Dim(Nominal, 1) RAISE ERR_SC_BADARG;
+        FOR i FROM 1 TO Count DO
+            IF Distance(arg.verifyAt, Nominal{i}) < SC_WOBJ_MATCHTOL arg.verifyOf := i;
+        ENDFOR
         axis := ToolZ(Teach.rot);
         IF NOT axis.z < -DOWN_COS RAISE ERR_SC_BADARG;
         pRef := SphereRef(wobj0, PoseVect(ObjFrame(WObj), arg.verifyAt), Teach, arg.rc);
@@ -282,7 +330,7 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
     LOCAL PROC MeasureAll(PERS wobjdata WObj, pos Nominal{*}, num Count, robtarget Teach,
         scflowargs arg, VAR iodev Log, pos SigmaTcp, INOUT string Phase, INOUT scflowres Res
         \VAR signaldi Contact \num Settle \num MaxErr \num MeanErr \switch OFrame
-        \INOUT scsphfit Fits{*})
+        \INOUT scsphfit Fits{*} \num LocSoftness)
         VAR pos measured{SC_WOBJ_MAXPTS};
         VAR pos sigma{SC_WOBJ_MAXPTS};
         VAR scsphfit fit;
@@ -294,28 +342,56 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
             label := "Sphere " + NumToStr(i, 0) + " of " + NumToStr(Count, 0);
             pRef := SphereRef(wobj0, PoseVect(ObjFrame(WObj), Nominal{i}), Teach, arg.rc);
             MeasureSphere "S" + NumToStr(i, 0), label, wobj0, pRef, arg, Log, fit
-                \Contact?Contact \Settle?Settle;
+                \Contact?Contact \Settle?Settle \LocSoftness?LocSoftness;
             measured{i} := fit.centre;
             sigma{i} := fit.sigma;
             IF Present(Fits) Fits{i} := fit;
         ENDFOR
         Res.spheres := Count;
         Phase := "correction";
-        IF Res.tcpDone THEN
-            scWobjCorrect WObj, Nominal, measured, Count, Res.wobj \Sigma:=sigma
-                \CommonSigma:=SigmaTcp \OFrame?OFrame \MaxErr?MaxErr \MeanErr?MeanErr;
-        ELSE
-            scWobjCorrect WObj, Nominal, measured, Count, Res.wobj \Sigma:=sigma
-                \OFrame?OFrame \MaxErr?MaxErr \MeanErr?MeanErr;
-        ENDIF
+        Correct WObj, Nominal, measured, sigma, Count, Log, SigmaTcp, Res \MaxErr?MaxErr
+            \MeanErr?MeanErr \OFrame?OFrame;
+    ENDPROC
+
+    ! The work object corrected into Res.wobj (scWobjCorrect with the fits' sigmas and the
+    ! TCP's as the common error, zero without a TCP calibration), logged. A failed correction
+    ! says first which sphere to check: in the log (corr,fail or corr,pair) and on the pendant.
+    LOCAL PROC Correct(PERS wobjdata WObj, pos Nominal{*}, pos Measured{*}, pos Sigma{*},
+        num Count, VAR iodev Log, pos SigmaTcp, INOUT scflowres Res \num MaxErr
+        \num MeanErr \switch OFrame)
+        VAR scwobjres diag;
+        VAR num first;
+        VAR num second;
+        VAR num diff;
+
+        LogPos Log, "corr,common", SigmaTcp;
+        diag.maxIndex := 0;
+        scWobjCorrect WObj, Nominal, Measured, Count, Res.wobj \Sigma:=Sigma
+            \CommonSigma:=SigmaTcp \OFrame?OFrame \MaxErr?MaxErr \MeanErr?MeanErr
+            \Diagnosis:=diag;
         LogCorrection Log, Res.wobj;
+    ERROR
+        ! the integrator's clue before the error goes on to scCalibrate's end line
+        IF ERRNO = ERR_SC_MISMATCH THEN
+            scWobjWorstPair Nominal, Measured, Count, first, second, diff;
+            Write Log, "corr,pair," + NumToStr(first, 0) + "," + NumToStr(second, 0) + ","
+                + NumToStr(diff, 4);
+            TPWrite "Check sphere " + NumToStr(first, 0) + " or " + NumToStr(second, 0);
+        ELSEIF diag.maxIndex > 0 THEN
+            Write Log, "corr,fail," + NumToStr(diag.maxErr, 4) + "," + NumToStr(diag.meanErr, 4)
+                + "," + NumToStr(diag.maxIndex, 0) + "," + Flag(diag.inverted);
+            TPWrite "Check sphere " + NumToStr(diag.maxIndex, 0) + " (resid "
+                + NumToStr(diag.maxErr, 2) + " mm)";
+        ENDIF
+        RAISE;
     ENDPROC
 
     ! One sphere (Tag in the log, Label on the pendant): the travel to above pRef (its
     ! Reference in WObj at the expected centre), the coarse location (scLocateSphere), the
     ! fine probing at the located centre (ProbeSphere in the mode), the fit (in WObj).
     LOCAL PROC MeasureSphere(string Tag, string Label, PERS wobjdata WObj, robtarget pRef,
-        scflowargs arg, VAR iodev Log, INOUT scsphfit Fit \VAR signaldi Contact \num Settle)
+        scflowargs arg, VAR iodev Log, INOUT scsphfit Fit \VAR signaldi Contact \num Settle
+        \num LocSoftness)
         VAR pos points{SC_PRB_MAXPTS};
         VAR pos posCentre;
         VAR num radius;
@@ -325,7 +401,7 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
         Transfer InWorld(WObj, pRef), arg.zTravel;
         TPWrite Label + ": locating";
         scLocateSphere flowTool, WObj, pRef, posCentre \ContactRadius:=arg.rc \Settle?Settle
-            \Located:=pFine;
+            \Softness?LocSoftness \Located:=pFine;
         LogPos Log, "sphere," + Tag + ",located", posCentre;
         TPWrite Label + ": probing";
         Probe WObj, pFine, arg, points \Contact?Contact \Settle?Settle;
@@ -352,7 +428,7 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
     ! and fitted in flowWobj, a copy of WObj holding the corrected frame; its distance from
     ! VerifyAt into Res.verifyErr; above MaxVerify: ERR_SC_VERIFY.
     LOCAL PROC Verify(PERS wobjdata WObj, robtarget Teach, scflowargs arg, VAR iodev Log,
-        INOUT scflowres Res \VAR signaldi Contact \num Settle)
+        INOUT scflowres Res \VAR signaldi Contact \num Settle \num LocSoftness)
         VAR scsphfit fit;
 
         flowWobj := WObj;
@@ -361,8 +437,9 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
         ELSE
             flowWobj.uframe := Res.wobj.frame;
         ENDIF
+        IF arg.verifyOf > 0 TPWrite "Verify (sphere " + NumToStr(arg.verifyOf, 0) + " again)";
         MeasureSphere "V", "Verify", flowWobj, SphereRef(flowWobj, arg.verifyAt, Teach, arg.rc),
-            arg, Log, fit \Contact?Contact \Settle?Settle;
+            arg, Log, fit \Contact?Contact \Settle?Settle \LocSoftness?LocSoftness;
         Res.verifyCentre := fit.centre;
         Res.verifyErr := Distance(fit.centre, arg.verifyAt);
         Write Log, "verify,error," + NumToStr(Res.verifyErr, 4) + ","
@@ -480,7 +557,7 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
         IF StrLen(sDir) > MAXDIRLEN RAISE ERR_SC_BADARG;
         IF sDir <> "" THEN
             base := "HOME:/" + sDir;
-            IF NOT IsFile(base) MakeDir base;
+            MakeLogDir base;
         ENDIF
         stamp := base + "/SC_" + StrPart(CDate(), 1, 4) + StrPart(CDate(), 6, 2)
             + StrPart(CDate(), 9, 2) + "_" + StrPart(CTime(), 1, 2) + StrPart(CTime(), 4, 2)
@@ -495,13 +572,29 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
         TPWrite "Log " + StrPart(File, StrLen(base) + 2, StrLen(File) - StrLen(base) - 1);
     ENDPROC
 
-    ! The log's first lines: format, version, date and time, the tool and work object given.
-    LOCAL PROC LogHeader(VAR iodev Log, PERS tooldata Tool, PERS wobjdata WObj)
+    ! The directory Path made, or kept when it is there: MakeDir raises ERR_FILEEXIST then. So
+    ! no IsFile reading of a missing directory is relied on (docs/rapid-assumptions.md, l).
+    LOCAL PROC MakeLogDir(string Path)
+        MakeDir Path;
+    ERROR
+        ! already there: fine, the log goes into it; anything else goes on (no log, no motion)
+        IF ERRNO = ERR_FILEEXIST RETURN;
+        RAISE;
+    ENDPROC
+
+    ! The log's first lines: format, version, date and time, the tool and work object given,
+    ! Teach's orientation and configuration.
+    LOCAL PROC LogHeader(VAR iodev Log, PERS tooldata Tool, PERS wobjdata WObj,
+        robtarget Teach)
         Write Log, "log,SphereCal," + SC_VERSION + "," + NumToStr(LOG_FORMAT, 0);
         Write Log, "date," + CDate() + "," + CTime();
         LogPose Log, "tool,tframe", Tool.tframe;
         LogPose Log, "wobj,uframe", WObj.uframe;
         LogPose Log, "wobj,oframe", WObj.oframe;
+        LogPose Log, "teach", [Teach.trans, Teach.rot];
+        Write Log, "teach,conf," + NumToStr(Teach.robconf.cf1, 0) + ","
+            + NumToStr(Teach.robconf.cf4, 0) + "," + NumToStr(Teach.robconf.cf6, 0) + ","
+            + NumToStr(Teach.robconf.cfx, 0);
     ENDPROC
 
     ! The resolved arguments and the nominal centres (object frame).
@@ -519,8 +612,8 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
         IF Present(TcpStart) text := "sphere";
         IF Present(TcpCup) AND Present(TcpStart) text := "cup";
         Write Log, "args,tcp," + text;
-        Write Log, "args,limits," + OptText(\Value?MaxErr) + "," + OptText(\Value?MeanErr)
-            + "," + NumToStr(arg.maxVerify, 4);
+        Write Log, "args,limits," + Limit(SC_WOBJ_MAXERR \Value?MaxErr) + ","
+            + Limit(SC_WOBJ_MEANERR \Value?MeanErr) + "," + NumToStr(arg.maxVerify, 4);
         text := "uframe";
         IF Present(OFrame) text := "oframe";
         Write Log, "args,frame," + text;
@@ -528,12 +621,15 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
             LogPos Log, "nominal,S" + NumToStr(i, 0), Nominal{i};
         ENDFOR
         LogPos Log, "nominal,V", arg.verifyAt;
+        text := "independent";
+        IF arg.verifyOf > 0 text := "refit," + NumToStr(arg.verifyOf, 0);
+        Write Log, "args,verify," + text;
     ENDPROC
 
-    ! A limit given, or "default" (WobjCalib's own).
-    LOCAL FUNC string OptText(\num Value)
+    ! The limit used: Value if given, else Fallback (WobjCalib's own), 4 decimals.
+    LOCAL FUNC string Limit(num Fallback \num Value)
         IF Present(Value) RETURN NumToStr(Value, 4);
-        RETURN "default";
+        RETURN NumToStr(Fallback, 4);
     ENDFUNC
 
     ! One fit: centre, radius and residuals, sigma, and each point's distance from the sphere.
@@ -615,6 +711,7 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
 
     ! ErrName continued: WobjCalib's errors and the system errors of motion and pendant.
     LOCAL FUNC string WobjErrName(errnum Err)
+        IF Err = ERR_SC_LOCFIT RETURN "ERR_SC_LOCFIT";
         IF Err = ERR_SC_FEWSPHERES RETURN "ERR_SC_FEWSPHERES";
         IF Err = ERR_SC_COLLINEAR RETURN "ERR_SC_COLLINEAR";
         IF Err = ERR_SC_MISMATCH RETURN "ERR_SC_MISMATCH";
@@ -626,6 +723,7 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
         IF Err = ERR_OUTSIDE_REACH RETURN "ERR_OUTSIDE_REACH";
         IF Err = ERR_TP_NO_CLIENT RETURN "ERR_TP_NO_CLIENT";
         IF Err = ERR_TP_MAXTIME RETURN "ERR_TP_MAXTIME";
+        IF Err = ERR_FILEACC RETURN "ERR_FILEACC";
         RETURN "ERRNO " + NumToStr(Err, 0);
     ENDFUNC
 ENDMODULE

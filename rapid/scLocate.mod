@@ -9,6 +9,7 @@ MODULE scLocate(SYSMODULE, NOSTEPIN)
     ! Public:
     !   scLocateSphere Tool, WObj, Reference, Centre [\ContactRadius] [\Reach] [\Softness]
     !       [\Search] [\Travel] [\Settle] [\FreeTol] [\Located] [\CycleTime]
+    !   scLocBookErrors   books ERR_SC_LOCFIT and scProbe's errors (scProbeBookErrors)
     !   CONST SC_LOC_REACH, SC_LOC_STEP, SC_LOC_FITTOL
     !   Reference as ProbeSphere's: the probe centre ContactRadius above the nominal sphere
     !   centre, tool z pointing at the sphere. Centre gets the located sphere centre in WObj,
@@ -33,10 +34,12 @@ MODULE scLocate(SYSMODULE, NOSTEPIN)
     !   ERR_SC_NOCONTACT     a locating search reached rc - Reach without contact: the sphere
     !                        is missing or beyond the limit (backed out, stiff)
     !   ERR_SC_EARLYCONTACT  held before rc + Reach (an obstacle, or the sphere further than
-    !                        Reach towards the probe); or the five points do not lie on one
-    !                        sphere of radius rc within SC_LOC_FITTOL (a touch met something
-    !                        else); or a back-out ended more than FreeTol from its target
-    !                        (stiffened slowly where it stands)
+    !                        Reach towards the probe); or a back-out ended more than FreeTol
+    !                        from its target (stiffened slowly where it stands). On touch 1's
+    !                        first step in free air: lower Softness or check the load data
+    !   ERR_SC_LOCFIT        the five points do not lie on one sphere of radius rc within
+    !                        SC_LOC_FITTOL (a touch met something else, a wrong ContactRadius
+    !                        or another sphere size); raised stiff at the top outer point
     !   ERR_SC_BADARG        ContactRadius <= 0, Reach < SC_LOC_STEP or >= ContactRadius,
     !                        FreeTol <= 0 or >= SC_LOC_STEP, Settle < 0, Softness outside
     !                        0..100, a speed <= 0 (before any motion)
@@ -51,6 +54,7 @@ MODULE scLocate(SYSMODULE, NOSTEPIN)
     ! Largest residual of a touch from the fitted sphere of radius rc, mm: beyond it a touch
     ! met something else. The soft readings lag the contact by well under 1 mm (docs/api.md).
     CONST num SC_LOC_FITTOL := 1;
+    VAR errnum ERR_SC_LOCFIT := -1;
     ! Number of touches and the angle of touches 2..5 from the tool axis, degrees.
     LOCAL CONST num TOUCHES := 5;
     LOCAL CONST num TILT := 45;
@@ -84,7 +88,7 @@ MODULE scLocate(SYSMODULE, NOSTEPIN)
         ! on): the error path then backs out to pOuter first
         VAR bool bInside := FALSE;
 
-        scProbeBookErrors;
+        scLocBookErrors;
         ResolveArgs arg \ContactRadius?ContactRadius \Reach?Reach \Softness?Softness
             \Search?Search \Travel?Travel \Settle?Settle \FreeTol?FreeTol;
         ClkReset clkCycle;
@@ -101,7 +105,7 @@ MODULE scLocate(SYSMODULE, NOSTEPIN)
             Tool, WObj;
         c := pCentre.trans;
         scFitSphere points, c, r \FixedRadius:=arg.rc \Result:=fit;
-        IF fit.maxErr > SC_LOC_FITTOL RAISE ERR_SC_EARLYCONTACT;
+        IF fit.maxErr > SC_LOC_FITTOL RAISE ERR_SC_LOCFIT;
         Centre := c;
         IF Present(Located) THEN
             Located := Reference;
@@ -120,6 +124,12 @@ MODULE scLocate(SYSMODULE, NOSTEPIN)
     UNDO
         ! the probe may rest on the sphere: stiffen slowly (docs/api.md, scLocateSphere)
         scSoftStiffen;
+    ENDPROC
+
+    ! Book ERR_SC_LOCFIT and scProbe's errors when still -1 (docs/rapid-assumptions.md, u).
+    PROC scLocBookErrors()
+        IF ERR_SC_LOCFIT = -1 BookErrNo ERR_SC_LOCFIT;
+        scProbeBookErrors;
     ENDPROC
 
     ! scLocateSphere's arguments with their defaults, checked (ERR_SC_BADARG) before any

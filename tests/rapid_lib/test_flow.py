@@ -33,7 +33,7 @@ from spherecal.cell.transforms import matrix_to_quat, quat_to_matrix, rot_axis
 from spherecal.frames import Frame
 from spherecal.rapid import ast as A
 from spherecal.rapid.controller import VirtualController
-from spherecal.rapid.errors import RapidError
+from spherecal.rapid.errors import RapidError, rapid_error
 from spherecal.rapid.parser import parse_module
 from spherecal.rapid.values import copy_value
 from spherecal.rapidlib import rapid_num
@@ -67,20 +67,24 @@ HARNESS = """MODULE FlowHarness
     PERS wobjdata wFixOld := {wobj};
     VAR scflowres res;
     VAR scsphfit fits{{10}};
+    VAR string logName := "";
 
     PROC Run(pos nominal{{*}}, num count, robtarget teach \\robtarget TcpStart \\switch TcpCup
         \\switch Soft | VAR signaldi Contact \\pos VerifyAt \\num Points \\num MaxErr
-        \\num MeanErr \\num MaxVerify \\switch OFrame \\string LogDir \\num Settle)
+        \\num MeanErr \\num MaxVerify \\switch OFrame \\string LogDir \\num Settle
+        \\num LocSoftness)
         IF Present(Soft) THEN
             scCalibrate tProbe, tProbeOld, wFix, wFixOld, nominal, count, teach, res
                 \\TcpStart?TcpStart \\TcpCup?TcpCup \\Soft \\VerifyAt?VerifyAt \\Points?Points
                 \\MaxErr?MaxErr \\MeanErr?MeanErr \\MaxVerify?MaxVerify \\OFrame?OFrame
-                \\LogDir?LogDir \\Settle?Settle \\Fits:=fits;
+                \\LogDir?LogDir \\Settle?Settle \\Fits:=fits \\LogFile:=logName
+                \\LocSoftness?LocSoftness;
         ELSE
             scCalibrate tProbe, tProbeOld, wFix, wFixOld, nominal, count, teach, res
                 \\TcpStart?TcpStart \\TcpCup?TcpCup \\Contact?Contact \\VerifyAt?VerifyAt
                 \\Points?Points \\MaxErr?MaxErr \\MeanErr?MeanErr \\MaxVerify?MaxVerify
-                \\OFrame?OFrame \\LogDir?LogDir \\Settle?Settle \\Fits:=fits;
+                \\OFrame?OFrame \\LogDir?LogDir \\Settle?Settle \\Fits:=fits
+                \\LogFile:=logName \\LocSoftness?LocSoftness;
         ENDIF
     ENDPROC
 ENDMODULE
@@ -298,6 +302,7 @@ def test_the_log_holds_what_an_integrator_needs(zero_force_run):
         "date",
         "tool",
         "wobj",
+        "teach",
         "args",
         "nominal",
         "sphere",
@@ -327,6 +332,15 @@ def test_the_log_holds_what_an_integrator_needs(zero_force_run):
     assert np.allclose(np.array(corr_pos, float), frame[0], atol=1e-3)
     verify = next(r for r in rows if r[:2] == ["verify", "error"])
     assert float(verify[2]) == pytest.approx(res[6], abs=1e-4)
+    # what a re-check needs besides: Teach, the limits and the common sigma used
+    teach_rot = next(r[2:] for r in rows if r[:2] == ["teach", "rot"])
+    assert np.allclose(np.array(teach_rot, float), flow.teach[1], atol=1e-6)
+    conf = next(r[2:] for r in rows if r[:2] == ["teach", "conf"])
+    assert [int(c) for c in conf] == flow.teach[2]
+    assert ["args", "limits", "0.3000", "0.2000", "0.3000"] in rows
+    assert ["corr", "common", "0.000", "0.000", "0.000"] in rows
+    assert ["args", "verify", "independent"] in rows
+    assert flow.prog.get("logName") == res[8]
 
 
 def test_two_runs_in_one_second_get_two_logs():
@@ -398,6 +412,10 @@ def test_tcp_calibration_on_a_sphere_and_verification_on_sphere_1():
         == next(r for r in rows if r[:2] == ["nominal", "S1"])[2:]
     )
     assert res[6] < 0.3 and flow.prog.get("tProbe")[1][0] == res[1]
+    # the log and the pendant say that this verification re-probes a fitted sphere
+    assert ["args", "verify", "refit", "1"] in rows
+    assert "Verify (sphere 1 again)" in flow.ctrl.pendant.lines
+    assert "OK also writes the TCP" in flow.ctrl.pendant.lines
 
 
 def test_oframe_correction_leaves_the_uframe():
@@ -432,7 +450,20 @@ def test_a_missing_sphere_is_no_contact():
 
 
 def test_residuals_above_maxerr():
-    Flow().expect_fault("ERR_SC_WOBJRESID", "correction", MaxErr=0.005)
+    """The refused correction's residuals and worst sphere are in the log and on the
+    pendant (scWobjCorrect's Diagnosis), and the caller has the log's name."""
+    flow = Flow()
+    flow.expect_fault("ERR_SC_WOBJRESID", "correction", MaxErr=0.005)
+    rows = flow.log_rows()
+    fail = next(r for r in rows if r[:2] == ["corr", "fail"])
+    max_err, mean_err, index = float(fail[2]), float(fail[3]), int(fail[4])
+    assert max_err > 0.005 and 0 < mean_err <= max_err and 1 <= index <= 4
+    measured = [f[0] for f in flow.prog.get("fits")[:4]]
+    uframe, oframe = frame_of(FIXTURE.uframe), frame_of(FIXTURE.oframe)
+    ref = wobjcal.correct(NOMINAL, measured, uframe, oframe, max_err=5.0, mean_err=5.0)
+    assert ref.max_index == index and ref.max_err == pytest.approx(max_err, abs=2e-3)
+    assert f"Check sphere {index} (resid {max_err:.2f} mm)" in flow.ctrl.pendant.lines
+    assert flow.prog.get("logName") == "HOME:/SphereCal/SC_20260101_080000.csv"
 
 
 def test_the_operator_rejecting_the_work_object():
@@ -458,6 +489,49 @@ def test_a_sphere_moved_on_the_fixture_is_a_mismatch():
     found (within the locating limit), but its distances to the others differ from CAD."""
     flow = Flow(cell_with(moved={REFERENCE[1].name: [3.0, 2.0, -1.5]}))
     flow.expect_fault("ERR_SC_MISMATCH", "correction")
+    pair = next(r for r in flow.log_rows() if r[:2] == ["corr", "pair"])
+    assert 2 in (int(pair[2]), int(pair[3])) and float(pair[4]) > 1.0
+    assert f"Check sphere {pair[2]} or {pair[3]}" in flow.ctrl.pendant.lines
+
+
+@pytest.mark.parametrize(
+    "field, value", [(0, True), (1, False), (2, "STN1")], ids=["robhold", "ufprog", "ufmec"]
+)
+def test_a_work_object_the_flow_cannot_place_before_any_motion(field, value):
+    """Robot-held or moved by a unit: the uframe is not where the fixture is in world."""
+    flow = Flow()
+    wobj = copy_value(flow.prog.get("wFix"))
+    wobj[field] = value
+    flow.prog.set("wFix", wobj)
+    flow.before = {name: copy_value(flow.prog.get(name)) for name in PERS_NAMES}
+    clock = flow.ctrl.clock.now
+    here = flow.ctrl.cell.probe_centre()
+    flow.expect_fault("ERR_SC_BADARG", "arguments")
+    assert np.allclose(flow.ctrl.cell.probe_centre(), here) and flow.ctrl.clock.now == clock
+    assert not any(r[:1] == ["sphere"] for r in flow.log_rows())
+
+
+def test_an_error_after_the_ok_sets_everything_back():
+    """The log's Write after the work object's OK fails (disk full): Tool, WObj and their
+    backups are set back, with the TCP calibrated too, and the log says so."""
+    flow = Flow(tool=cad_tooldata(SCENARIO))
+    write = flow.ctrl.files.write
+
+    def full(dev: Any, text: str) -> None:
+        if text.startswith("answer,wobj"):
+            raise rapid_error("ERR_FILEACC", "disk full")
+        write(dev, text)
+
+    flow.ctrl.files.write = full  # type: ignore[method-assign]
+    flow.expect_fault(
+        "ERR_FILEACC", "acceptance", TcpStart=flow.cad_tcp(20.0), TcpCup=True, MeanErr=0.25
+    )
+    assert flow.log_rows()[-2] == ["restore", "tool", "wobj"]
+
+
+def test_locating_softness_is_passed_on():
+    """\\LocSoftness reaches scLocateSphere: 101 % is its ERR_SC_BADARG, at sphere 1."""
+    Flow().expect_fault("ERR_SC_BADARG", "sphere 1", LocSoftness=101)
 
 
 def test_a_verification_sphere_off_its_place_fails_the_verification():
@@ -471,8 +545,7 @@ def test_a_verification_sphere_off_its_place_fails_the_verification():
 
 def test_an_abort_closes_the_log():
     """The operator stops the run and moves PP (abort_at, while sphere 2 is located): the UNDO
-    handlers switch soft servo off and close the log, which ends without an end line;
-    nothing is written."""
+    handlers switch soft servo off and close the log on its abort line; nothing is written."""
     flow = Flow()
     flow.ctrl.abort_at = 100.0  # s of simulated time: sphere 1 takes about 90 s
     flow.run()
@@ -480,7 +553,8 @@ def test_an_abort_closes_the_log():
     assert flow.ctrl.cell.soft == {} and flow.ctrl.clock.now == pytest.approx(100.0)
     assert flow.devices and all(d.handle is None for d in flow.devices)
     tags = [r[:3] for r in flow.log_rows()]
-    assert ["fit", "S1", "centre"] in tags and tags[-1] == ["sphere", "S2", "expected"]
+    assert ["fit", "S1", "centre"] in tags and tags[-2] == ["sphere", "S2", "expected"]
+    assert tags[-1] == ["end", "ABORT", "sphere 2"]
 
 
 @pytest.mark.parametrize(

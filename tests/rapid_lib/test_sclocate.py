@@ -217,9 +217,9 @@ def test_an_obstacle_before_the_locating_range_is_early_contact(at):
 def test_an_obstacle_inside_the_locating_range_is_refused_by_the_fit():
     """A ball 14 mm from the centre on touch 3 holds the probe at 20.5 mm, 5.5 mm before the
     sphere: the five points do not lie on one sphere of radius rc (SC_LOC_FITTOL):
-    ERR_SC_EARLYCONTACT after the last touch."""
+    ERR_SC_LOCFIT (its own name: nothing held early) after the last touch."""
     prober, ref = obstacle_on_line(3, 14.0)
-    expect_fault(prober, ref, "ERR_SC_EARLYCONTACT", touch=5)
+    expect_fault(prober, ref, "ERR_SC_LOCFIT", touch=5)
 
 
 def soft_moves(prober: Prober) -> list[tuple[float, float, str]]:
