@@ -24,11 +24,9 @@ MODULE FlowIntegrator
     ! Taught (ModPos with tProbe): the real ball 20 mm above the cup seat, tool z down.
     PERS robtarget pCupStart := [[253.489, 797.543, 271.236], [0, 0.707107, 0.707107, 0],
         [0, -1, 1, 0], [9E9, 9E9, 9E9, 9E9, 9E9, 9E9]];
-    ! residual tolerances of the correction, mm: this cell's probing scatters a centre by up
-    ! to 0.21 mm (2 sigma, docs/probing.md), above WobjCalib's defaults (0.2, 0.1)
-    CONST num wobjMaxErr := 0.3;
-    CONST num wobjMeanErr := 0.2;
     VAR scflowres flowRes;
+    ! the run's log, known as soon as it is open: the file to look at after an error
+    VAR string flowLog := "";
     VAR string lastError := "";
 
     PROC main()
@@ -39,10 +37,11 @@ MODULE FlowIntegrator
     PROC CalibrateFixture()
         lastError := "";
         scCalibrate tProbe, tProbeOld, wPlate, wPlateOld, posSpheres, 4, pTeach, flowRes
-            \TcpStart:=pCupStart \TcpCup \VerifyAt:=posVerify \Settle:=1 \MaxErr:=wobjMaxErr
-            \MeanErr:=wobjMeanErr;
+            \TcpStart:=pCupStart \TcpCup \VerifyAt:=posVerify \Settle:=1 \LogFile:=flowLog;
     ERROR
         ! the robot stands stiff, tool and work object are unchanged, the log has the details
+        ! (the pendant said which sphere to check); its name, to send it on
+        IF flowLog <> "" TPWrite flowLog;
         IF ERRNO = ERR_SC_REJECTED THEN
             lastError := "ERR_SC_REJECTED";
             TPWrite "Work object not changed";

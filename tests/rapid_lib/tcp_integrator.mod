@@ -38,11 +38,11 @@ MODULE TcpIntegrator
             RETURN;
         ELSEIF ERRNO = ERR_SC_NOCONTACT OR ERRNO = ERR_SC_NOSEAT THEN
             lastError := "ERR_SC_NOCONTACT/NOSEAT";
-            TPWrite "Probe not seated: check the cup and pCupStart";
+            TPWrite "Probe not seated: check cup, pCupStart";
             RETURN;
         ELSEIF ERRNO = ERR_SC_TCPRESID THEN
             lastError := "ERR_SC_TCPRESID";
-            TPWrite "Residuals too large: clean the cup, check the probe";
+            TPWrite "Residuals too large: clean the cup";
             RETURN;
         ENDIF
         ! anything else (bad arguments, reach, the pendant) goes to the caller

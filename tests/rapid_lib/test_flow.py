@@ -644,4 +644,7 @@ def test_the_integrators_program(answers, error):
     assert prog.get("lastError") == error and ctrl.pendant.lines[-1] == "Program continues"
     changed = prog.get("tProbe") != before["tProbe"] and prog.get("wPlate") != before["wPlate"]
     assert changed == (error == "")
+    # the handler shows the log's name (\\LogFile), the file to send on
+    log = "HOME:/SphereCal/SC_20260101_080000.csv"
+    assert prog.get("flowLog") == log and (log in ctrl.pendant.lines) == (error != "")
     assert ctrl.cell.soft == {}

@@ -156,3 +156,32 @@ def test_loops_that_count_down_say_their_step():
     down = [s for s in loops if isinstance(s.stop, A.NumLit) and not isinstance(s.start, A.NumLit)]
     assert len(down) >= 2
     assert all(s.step is not None for s in down)
+
+
+#: The longest pendant row (docs/rapid-assumptions.md, k), and what a number adds to one:
+#: NumToStr / \Num at most 8 characters, \Pos three of them in brackets.
+PENDANT_ROW = 40
+NUMBER_TEXT = 8
+EXAMPLES = sorted(Path(__file__).parent.glob("*_integrator.mod"))
+
+
+def pendant_row_bound(statement: str) -> int:
+    """The longest row a TPWrite statement can show: its string literals plus the numbers."""
+    literals = sum(len(s) for s in re.findall(r'"([^"]*)"', statement))
+    numbers = len(re.findall(r"NumToStr\(|\\Num:=|\\Dnum:=", statement))
+    return literals + NUMBER_TEXT * numbers + (3 * NUMBER_TEXT + 4) * statement.count("\\Pos:=")
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=[p.stem for p in EXAMPLES])
+def test_the_examples_pendant_rows_fit(path: Path):
+    """The shipped integrator examples (docs/api.md shows them) teach integrators the
+    pattern: every TPWrite row they write stays within PENDANT_ROW."""
+    text = path.read_text(encoding="latin-1")
+    rows = re.findall(r"\bTPWrite\b[^;]*;", text)
+    assert rows
+    assert [r for r in rows if pendant_row_bound(r) > PENDANT_ROW] == []
+
+
+def test_the_row_bound_counts_literals_and_numbers():
+    assert pendant_row_bound('TPWrite "abc" + NumToStr(x, 0) + "d";') == 4 + NUMBER_TEXT
+    assert pendant_row_bound('TPWrite "Ball " \\Pos:=p;') == 5 + 28

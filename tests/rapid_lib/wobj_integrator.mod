@@ -49,7 +49,7 @@ MODULE WobjIntegrator
             RETURN;
         ELSEIF ERRNO = ERR_SC_WOBJRESID THEN
             lastError := "ERR_SC_WOBJRESID";
-            TPWrite "Residuals too large: clean the spheres, probe again";
+            TPWrite "Residuals too large: clean spheres";
             RETURN;
         ENDIF
         ! anything else (bad arguments, a collinear CAD set, the pendant) goes to the caller
