@@ -77,7 +77,7 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
     ! Stiff travel speed, as ProbeSphere's default \Travel.
     LOCAL CONST speeddata TRAVEL := [100, 100, 200, 15];
     ! Version of the log layout (docs/log-format.md).
-    LOCAL CONST num LOG_FORMAT := 1;
+    LOCAL CONST num LOG_FORMAT := 2;
     ! The probing modes (scflowargs.mode)
     LOCAL CONST num MODE_SOFT := 0;
     LOCAL CONST num MODE_ZEROFORCE := 1;

@@ -16,7 +16,7 @@ MODULE scProbe(SYSMODULE, NOSTEPIN)
     !   RECORD scprbtouch: one touch's readings, lags and contact point (\Touches)
     !   scProbeBookErrors   books ERR_SC_NOCONTACT, ERR_SC_EARLYCONTACT, ERR_SC_ZFEXTRAP,
     !                       ERR_SC_CONTACTHIGH and ERR_SC_NOSIGNAL in advance, and LinAlgQR's
-    !                       ERR_SC_BADARG and ERR_SC_RANKDEF (scLsqBookErrors)
+    !                       ERR_SC_BADARG, ERR_SC_RANKDEF and ERR_SC_REJECTED (scLsqBookErrors)
     !   scSoftOn, scSoftStop, scSoftBackOut, scSoftRetreat, scSoftStiffen: the soft-servo
     !       steps below, shared with TcpCalib (docs/api.md, "Soft-servo helpers")
     !   scPrbTravel Centre, DirNow, ToDir, ContactRadius, OuterRadius, Speed, Tool, WObj:

@@ -293,7 +293,7 @@ def test_the_log_holds_what_an_integrator_needs(zero_force_run):
     lines = text.splitlines()
     print("\n" + "\n".join([*lines[:22], "...", *lines[-8:]]))
     assert all(len(line) <= LOG_LINE for line in lines)
-    assert rows[0] == ["log", "SphereCal", sc_version(), "1"]
+    assert rows[0] == ["log", "SphereCal", sc_version(), "2"]
     assert rows[1] == ["date", "2026-01-01", "08:00:00"]
     assert rows[-2] == ["answer", "wobj", "OK"] and rows[-1] == ["end", "OK", f"{res[7]:.1f}"]
     tags = {r[0] for r in rows}
