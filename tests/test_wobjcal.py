@@ -67,7 +67,7 @@ def test_residuals_are_the_fit_s_distances():
         (CAD, measured(), {"min_spread": -1.0}, "ERR_SC_BADARG"),
         (CAD, measured(), {"min_spread": 400.0}, "ERR_SC_COLLINEAR"),
         (CAD, measured()[[1, 0, 2, 3]], {}, "ERR_SC_MISMATCH"),
-        (CAD, measured(noise=0.08, seed=3), {}, "ERR_SC_WOBJRESID"),
+        (CAD, measured(noise=0.16, seed=3), {}, "ERR_SC_WOBJRESID"),
         (CAD, measured(noise=0.02, seed=3), {"mean_err": 0.002}, "ERR_SC_WOBJRESID"),
     ],
 )

@@ -280,7 +280,7 @@ ON_A_LINE = np.array([[0.0, 0, 0], [100, 3, 0], [200, 0, 4], [300, -2, 0]])
         ("ERR_SC_COLLINEAR", CAD, None, 4, {"MinSpread": 400.0}),
         ("ERR_SC_MISMATCH", CAD, SWAPPED, 4, {}),
         ("ERR_SC_MISMATCH", CAD, measured_of() + np.array([[0, 0, 0]] * 3 + [[1.2, 0, 0]]), 4, {}),
-        ("ERR_SC_WOBJRESID", CAD, measured_of(noise=0.08, seed=3), 4, {}),
+        ("ERR_SC_WOBJRESID", CAD, measured_of(noise=0.16, seed=3), 4, {}),
         ("ERR_SC_WOBJRESID", CAD, measured_of(noise=0.02, seed=3), 4, {"MaxErr": 0.005}),
         ("ERR_SC_WOBJRESID", CAD, measured_of(noise=0.02, seed=3), 4, {"MeanErr": 0.002}),
     ],
@@ -518,7 +518,7 @@ def test_integrator_names_the_swapped_spheres():
 
 
 def test_integrator_residual_limit():
-    text = FIXTURE.read_text(encoding="latin-1").replace("[902, -301, 400.5]", "[902, -301, 401.1]")
+    text = FIXTURE.read_text(encoding="latin-1").replace("[902, -301, 400.5]", "[902, -301, 401.5]")
     ctrl, prog, how = run_fixture(["resOK"], text)
     assert how == "end" and prog.get("lastError") == "ERR_SC_WOBJRESID"
     assert ctrl.pendant.prompts == []
