@@ -474,7 +474,8 @@ MODULE WobjCalib(SYSMODULE, NOSTEPIN)
         RETURN text + ", u95 " + NumToStr(Result.u95Pos, 3) + "/" + NumToStr(Result.u95Rot, 3);
     ENDFUNC
 
-    ! "[x, y, z]" with 3 decimals (at most 33 characters for |x| < 10000 mm).
+    ! "[x, y, z]" with 3 decimals (at most 33 characters for |x| < 10000 mm). TcpCalib has the
+    ! same LOCAL function: kept twice so that WobjCalib needs LinAlgQR only.
     LOCAL FUNC string PosText(pos p)
         RETURN "[" + NumToStr(p.x, 3) + ", " + NumToStr(p.y, 3) + ", " + NumToStr(p.z, 3) + "]";
     ENDFUNC
