@@ -316,6 +316,7 @@ MODULE scFlow(SYSMODULE, NOSTEPIN)
         ClkStop Clk;
         scTcpApply tcpRes, flowTool, flowToolOld, SC_FLOW_TCPMAXERR;
         ClkStart Clk;
+        TPWrite "TCP kept until the work object is OK";
         Write Log, "answer,tcp,OK";
         Res.tcpDone := TRUE;
         Res.tcp := tcpRes.tcp;

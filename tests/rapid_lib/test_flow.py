@@ -415,6 +415,7 @@ def test_tcp_calibration_on_a_sphere_and_verification_on_sphere_1():
     # the log and the pendant say that this verification re-probes a fitted sphere
     assert ["args", "verify", "refit", "1"] in rows
     assert "Verify (sphere 1 again)" in flow.ctrl.pendant.lines
+    assert "TCP kept until the work object is OK" in flow.ctrl.pendant.lines
     assert "OK also writes the TCP" in flow.ctrl.pendant.lines
 
 

@@ -61,6 +61,7 @@ HARNESS = """MODULE WobjHarness
     PERS wobjdata wBackup := [FALSE, TRUE, "", [[0, 0, 0], [1, 0, 0, 0]],
         [[0, 0, 0], [1, 0, 0, 0]]];
     VAR scwobjres res;
+    VAR scwobjres diag;
 
     PROC Correct(pos nominal{{*}}, pos measured{{*}}, num n \\pos Sigma{{*}} \\pos CommonSigma
         \\switch OFrame \\num MaxErr \\num MeanErr \\num MatchTol \\num MinSpread)
@@ -75,6 +76,10 @@ HARNESS = """MODULE WobjHarness
 
     PROC Apply()
         scWobjApply res, wFix, wBackup;
+    ENDPROC
+
+    PROC CorrectDiag(pos nominal{{*}}, pos measured{{*}}, num n \\num MaxErr)
+        scWobjCorrect wFix, nominal, measured, n, res \\MaxErr?MaxErr \\Diagnosis:=diag;
     ENDPROC
 ENDMODULE
 """
@@ -250,6 +255,27 @@ def test_a_frame_that_fits_neither_reading_is_refused(monkeypatch):
     patched(monkeypatch, lambda pose: [pose[0], [pose[1][0], *(-v for v in pose[1][1:])]])
     _, prog = harness()
     expect_refusal(prog, "ERR_SC_FRAMECHECK")
+
+
+@pytest.mark.parametrize("frame_check", [False, True], ids=["wobjresid", "framecheck"])
+def test_a_refused_correction_fills_the_diagnosis(monkeypatch, frame_check):
+    """\\Diagnosis gets the refused frame's residuals and worst sphere (the reference's),
+    count 0 so that scWobjApply refuses it; Result stays as it was."""
+    if frame_check:
+        patched(monkeypatch, lambda pose: [pose[0], [pose[1][0], *(-v for v in pose[1][1:])]])
+    _, prog = harness()
+    m = measured_of(noise=0.05, seed=3)
+    with pytest.raises(RapidError) as exc:
+        prog.call("CorrectDiag", rows(CAD), rows(m), 4, MaxErr=0.001)
+    assert exc.value.name == ("ERR_SC_FRAMECHECK" if frame_check else "ERR_SC_WOBJRESID")
+    assert prog.get("res") == EARLIER
+    diag = prog.get("diag")
+    assert diag[-3] == 0 and 1 <= diag[7] <= 4
+    if not frame_check:
+        ref = wobjcal.correct(CAD, m, UFRAME, OFRAME, max_err=9.0, mean_err=9.0)
+        assert diag[7] == ref.max_index and diag[5] == pytest.approx(ref.max_err, abs=5e-4)
+    else:
+        assert diag[5] > 1.0  # the conjugate rotation leaves large residuals
 
 
 def expect_refusal(prog, name: str, nominal=CAD, measured=None, n=None, **options) -> None:
