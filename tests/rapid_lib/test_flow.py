@@ -524,9 +524,7 @@ def test_an_error_after_the_ok_sets_everything_back():
         write(dev, text)
 
     flow.ctrl.files.write = full  # type: ignore[method-assign]
-    flow.expect_fault(
-        "ERR_FILEACC", "acceptance", TcpStart=flow.cad_tcp(20.0), TcpCup=True, MeanErr=0.25
-    )
+    flow.expect_fault("ERR_FILEACC", "acceptance", TcpStart=flow.cad_tcp(20.0), TcpCup=True)
     assert flow.log_rows()[-2] == ["restore", "tool", "wobj"]
 
 
