@@ -369,10 +369,7 @@ def test_tcp_calibration_first_with_contact_probing():
     then the work object; both are written at the end, with their backups."""
     flow = Flow(tool=cad_tooldata(SCENARIO))
     start = flow.cad_tcp(20.0)
-    # MeanErr: this seed's mean residual is 0.15 mm, above WobjCalib's default 0.1
-    res = flow.run(
-        TcpStart=start, TcpCup=True, Contact=flow.ctrl.signals()["diContact"], MeanErr=0.2
-    )
+    res = flow.run(TcpStart=start, TcpCup=True, Contact=flow.ctrl.signals()["diContact"])
     assert res[0] and 0 < res[2] < 0.3
     # the cup TCP in this cell lies 0.2-0.3 mm from the physical one (the kinematic errors)
     assert np.linalg.norm(np.subtract(res[1], SCENARIO.probe.true_tcp.pos)) < TCP_LIMIT
@@ -391,9 +388,19 @@ def test_tcp_calibration_first_with_contact_probing():
     common = np.sqrt(np.diag(flange @ np.diag(tcp_sigma**2) @ flange.T))
     fits = flow.prog.get("fits")[:4]
     centres, sigmas = np.array([f[0] for f in fits]), np.array([f[6] for f in fits])
-    pos, rot = wobjcal.u95(centres, sigmas, common)
-    assert res[4][8] == pytest.approx(pos, rel=2e-3) and res[4][9] == pytest.approx(rot, rel=2e-3)
-    assert pos > wobjcal.u95(centres, sigmas)[0] * 1.05  # the common part counts
+    uframe, oframe = (wobjcal.pose_frame(p) for p in flow.before["wFix"][3:5])
+
+    def reference(common_sigma: Any) -> Any:
+        return wobjcal.correct(
+            NOMINAL, centres, uframe, oframe, sigma=sigmas, common_sigma=common_sigma
+        )
+
+    ref = reference(common)
+    assert res[4][8] == pytest.approx(ref.u95_pos, rel=2e-3)
+    assert res[4][9] == pytest.approx(ref.u95_rot, rel=2e-3)
+    # the common part counts: without it the reference's bound lies well outside the parity
+    # tolerance (it may be larger: a known common part raises the residual variance's dof)
+    assert abs(reference((0.0, 0.0, 0.0)).u95_pos - ref.u95_pos) > 4e-3 * ref.u95_pos
 
 
 def test_tcp_calibration_on_a_sphere_and_verification_on_sphere_1():
