@@ -34,7 +34,8 @@ import numpy as np
 from spherecal import demo
 from spherecal.cell.scenario import PRESETS, NoiseData, Scenario, load_scenario
 from spherecal.rapid.errors import RapidError
-from spherecal.rapidlib import RAPID_DIR, rapid_num
+from spherecal.rapidlib import RAPID_DIR
+from spherecal.wobjcal import MAX_ERR_MM, MEAN_ERR_MM
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from repeatability_study import print_report, study_arguments, versions
@@ -46,6 +47,8 @@ TOLERANCE = 1.0
 WIDE = {"MaxErr": TOLERANCE, "MeanErr": TOLERANCE}
 SCENARIO = demo.DEFAULT_SCENARIO
 PERCENTILE = 95
+#: The library files whose versions the numbers belong to (printed as git blob ids).
+LIBRARY = ("scFlow.mod", "WobjCalib.mod", "scLocate.mod", "scProbe.mod", "TcpCalib.mod")
 
 
 def _no_play(s: Scenario) -> Scenario:
@@ -53,7 +56,9 @@ def _no_play(s: Scenario) -> Scenario:
 
 
 def _no_noise(s: Scenario) -> Scenario:
-    return dataclasses.replace(s, noise=NoiseData())
+    """Every random error off: the noise table and SearchL's latch jitter."""
+    motion = dataclasses.replace(s.motion, search_latency_jitter=0.0)
+    return dataclasses.replace(s, noise=NoiseData(), motion=motion)
 
 
 def _no_kinematics(s: Scenario) -> Scenario:
@@ -91,6 +96,7 @@ def one_run(series: str, seed: int) -> dict[str, Any]:
         "tcp": run.tcp_error_mm,
         "before": p.error_mm_before if p else float("nan"),
         "after": p.error_mm_after if p else float("nan"),
+        "goals": [float("nan") if v is None else v for _, v in run.goal_values()],
     }
 
 
@@ -137,55 +143,45 @@ def series_table(name: str, runs: list[dict[str, Any]]) -> tuple[str, dict[str, 
     ]
     lines += [f"{label:<26}{_stats(col[key])}" for label, key in COLUMNS]
     n = max(len(good), 1)
+    goals = np.array([r["goals"] for r in good], dtype=np.float64).reshape(-1, len(demo.GOALS))
     share = {
         "covered_pos": float(np.sum(col["pos"] <= col["u95_pos"])) / n,
         "covered_rot": float(np.sum(col["rot"] <= col["u95_rot"])) / n,
-        "goal_pos": float(np.sum(col["pos"] <= 0.05)) / n,
-        "goal_rot": float(np.sum(col["rot"] <= 0.01)) / n,
-        "goal_program": float(np.sum(col["after"] <= 0.1)) / n,
-        "refused": float(
-            np.sum(
-                (col["max_err"] > rapid_num("WobjCalib.mod", "SC_WOBJ_MAXERR"))
-                | (col["mean_err"] > rapid_num("WobjCalib.mod", "SC_WOBJ_MEANERR"))
-            )
-        )
+        "goals": [float(np.sum(goals[:, i] <= g.limit)) / n for i, g in enumerate(demo.GOALS)],
+        "refused": float(np.sum((col["max_err"] > MAX_ERR_MM) | (col["mean_err"] > MEAN_ERR_MM)))
         / n,
     }
     lines += [
         f"u95 covers the true error: position {share['covered_pos']:.1%}, rotation "
         f"{share['covered_rot']:.1%} of the runs (aimed at 95 %)",
-        f"goals met: position <= 0.05 mm in {share['goal_pos']:.1%}, rotation <= 0.01 deg in "
-        f"{share['goal_rot']:.1%}, program after <= 0.1 mm in {share['goal_program']:.1%}",
-        f"refused by the default tolerances (MaxErr "
-        f"{rapid_num('WobjCalib.mod', 'SC_WOBJ_MAXERR'):g}, MeanErr "
-        f"{rapid_num('WobjCalib.mod', 'SC_WOBJ_MEANERR'):g} mm): {share['refused']:.1%}",
+        "goals met: "
+        + ", ".join(
+            f"{g.name} <= {g.limit:g} {g.unit} in {met:.1%}"
+            for g, met in zip(demo.GOALS, share["goals"], strict=True)
+        ),
+        f"refused by the default tolerances (MaxErr {MAX_ERR_MM:g}, MeanErr {MEAN_ERR_MM:g} mm): "
+        f"{share['refused']:.1%}",
     ]
     return "\n".join(lines), share
 
 
-GOALS = (
-    ("work object position error", "pos", 0.05, "mm"),
-    ("work object rotation error", "rot", 0.01, "deg"),
-    ("program error after the correction", "after", 0.1, "mm"),
-)
-
-
-def p95(runs: list[dict[str, Any]], key: str) -> float:
-    values = [r[key] for r in runs if "error" not in r]
+def p95(runs: list[dict[str, Any]], goal: int) -> float:
+    """The p95 of one goal's value (an index into demo.GOALS) over a series' completed runs."""
+    values = [r["goals"][goal] for r in runs if "error" not in r]
     return float(np.percentile(values, PERCENTILE)) if values else float("nan")
 
 
 def goal_lines(results: dict[str, list[dict[str, Any]]]) -> list[str]:
-    """The issue's goals on the default series' p95, met or not, and the same p95 in every
-    series: the series that meets a goal names the term that limits it."""
+    """The issue's goals (demo.GOALS) on the default series' p95, met or not, and the same
+    p95 in every series: the series that meets a goal names the term that limits it."""
     out = []
-    for label, key, limit, unit in GOALS:
-        value = p95(results["default"], key)
-        verdict = "met" if value <= limit else "NOT met"
-        others = ", ".join(f"{name} {p95(runs, key):.4f}" for name, runs in results.items())
+    for i, goal in enumerate(demo.GOALS):
+        value = p95(results["default"], i)
+        verdict = "met" if value <= goal.limit else "NOT met"
+        others = ", ".join(f"{name} {p95(runs, i):.4f}" for name, runs in results.items())
         out.append(
-            f"Goal: {label} <= {limit:g} {unit} (p{PERCENTILE}): {verdict} ({value:.4f}); "
-            f"p{PERCENTILE} by series: {others}"
+            f"Goal: {goal.name} <= {goal.limit:g} {goal.unit} (p{PERCENTILE}): {verdict} "
+            f"({value:.4f}); p{PERCENTILE} by series: {others}"
         )
     return out
 
@@ -199,8 +195,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         f"scenario {SCENARIO}, spherecal demo's flow (cup TCP, \\Contact, 8 touches)",
         versions(
             {
-                "rapid/scFlow.mod": RAPID_DIR / "scFlow.mod",
-                "rapid/WobjCalib.mod": RAPID_DIR / "WobjCalib.mod",
+                **{f"rapid/{name}": RAPID_DIR / name for name in LIBRARY},
+                "spherecal/demo.py": Path(demo.__file__),
                 f"{SCENARIO}.toml": PRESETS / f"{SCENARIO}.toml",
             }
         ),
