@@ -77,6 +77,13 @@ def test_report_holds_the_issues_schema(demo) -> None:
     assert report["scenario"] == DEFAULT_SCENARIO and report["seed"] == DEFAULT_SEED
     assert report["mode"] == "contact" and report["log_file"].startswith("HOME:/")
     assert [g["name"] for g in report["goals"]] == [g.name for g in GOALS]
+    # each goal's value is the metric it names
+    named = (
+        report["wobj"]["position_error_mm"],
+        report["wobj"]["rotation_error_deg"],
+        report["program"]["error_mm_after"],
+    )
+    assert [g["value"] for g in report["goals"]] == pytest.approx(named, rel=1e-12)
 
 
 def test_spheres_against_the_cells_truth(demo) -> None:

@@ -66,6 +66,7 @@ def test_residuals_are_the_fit_s_distances():
         (CAD[:2], measured()[:2], {}, "ERR_SC_FEWSPHERES"),
         (np.tile(CAD, (3, 1))[:11], measured()[:1].repeat(11, 0), {}, "ERR_SC_BADARG"),
         (CAD, measured(), {"max_err": 0.0}, "ERR_SC_BADARG"),
+        (CAD, measured()[:3], {}, "ERR_SC_BADARG"),
         (CAD, measured(), {"min_spread": -1.0}, "ERR_SC_BADARG"),
         (CAD, measured(), {"min_spread": 400.0}, "ERR_SC_COLLINEAR"),
         (CAD, measured()[[1, 0, 2, 3]], {}, "ERR_SC_MISMATCH"),

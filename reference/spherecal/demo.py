@@ -537,8 +537,8 @@ def summary(run: DemoRun) -> str:
         "is at the sphere's centre; +TCP: the error against the same for the true TCP)",
         f"TCP (flange frame): true {_vec(run.tcp_true)}, calibrated {_vec(run.tcp_calibrated)}, "
         f"error {run.tcp_error_mm:.3f}",
-        f"work object: position error {w.position_error_mm:.4f} mm (u95 {w.u95_position_mm:.4f};"
-        f" {w.position_error_true_tcp_mm:.4f} with the TCP's error), rotation error "
+        f"work object: position error {w.position_error_mm:.4f} mm (u95 {w.u95_position_mm:.4f}),"
+        f" against the true TCP {w.position_error_true_tcp_mm:.4f} mm; rotation error "
         f"{w.rotation_error_deg:.4f} deg (u95 {w.u95_rotation_deg:.4f})",
         f"DefAccFrame residuals: MaxErr {w.max_err_mm:.4f}, MeanErr {w.mean_err_mm:.4f}",
         f"verification on {run.verify_sphere} in the corrected work object: "
@@ -559,4 +559,9 @@ def summary(run: DemoRun) -> str:
         verdict = "not measured" if value is None else "met" if value <= goal.limit else "NOT met"
         shown = "-" if value is None else f"{value:.4f}"
         rows.append(f"goal {goal.name} <= {goal.limit:g} {goal.unit}: {shown} -> {verdict}")
+    if any(v is not None and v > g.limit for g, v in run.goal_values()):
+        rows.append(
+            "(one run; over 200 runs and with which term limits each goal: docs/accuracy.md, "
+            '"Work-object correction", make wobj-study)'
+        )
     return "\n".join(rows)

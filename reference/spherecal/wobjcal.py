@@ -191,7 +191,10 @@ def correct(
     if min(max_err, mean_err, match_tol) <= 0:
         raise WobjError("ERR_SC_BADARG", "a tolerance <= 0")
     n = check_nominal(nominal, min_spread)
-    m = np.asarray(measured, dtype=np.float64)[: len(n)]
+    m = np.asarray(measured, dtype=np.float64)
+    if len(m) < len(n):  # RAPID: Count above Dim(Measured, 1)
+        raise WobjError("ERR_SC_BADARG", f"{len(m)} measured centres for {len(n)} nominal")
+    m = m[: len(n)]
     first, second, diff = worst_pair(n, m)
     if diff > match_tol:
         raise WobjError("ERR_SC_MISMATCH", f"spheres {first} and {second} differ by {diff} mm")
