@@ -204,7 +204,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     tables = [series_table(name, runs)[0] for name, runs in results.items()]
     goals = goal_lines(results)
     print_report(head, "\n\n".join([*tables, "\n".join(goals)]), t0)
-    return 0 if all(": met (" in g for g in goals) else 1
+    met = all(p95(results["default"], i) <= g.limit for i, g in enumerate(demo.GOALS))
+    return 0 if met else 1
 
 
 if __name__ == "__main__":
