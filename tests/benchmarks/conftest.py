@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import contextlib
 import importlib.util
+import io
 import sys
 from collections.abc import Callable
 from pathlib import Path
@@ -25,3 +27,12 @@ def _load(name: str) -> ModuleType:
 @pytest.fixture(scope="session")
 def load_bench() -> Callable[[str], ModuleType]:
     return _load
+
+
+def run_quick(study: ModuleType) -> tuple[int, str]:
+    """A study's ``--quick`` as ``make`` would run it, in this process (one job): its exit
+    status and stdout."""
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(io.StringIO()):
+        code = study.main(["--quick", "--jobs", "1"])
+    return code, out.getvalue()

@@ -9,6 +9,8 @@ import numpy as np
 import pytest
 from spherecal.probing import MODES
 
+from .conftest import run_quick
+
 
 @pytest.fixture(scope="module")
 def study(load_bench) -> ModuleType:
@@ -17,14 +19,7 @@ def study(load_bench) -> ModuleType:
 
 @pytest.fixture(scope="module")
 def quick(study: ModuleType) -> tuple[int, str]:
-    """``--quick`` as ``make`` would run it, in this process; the exit status and stdout."""
-    import contextlib
-    import io
-
-    out = io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(io.StringIO()):
-        code = study.main(["--quick", "--jobs", "1"])
-    return code, out.getvalue()
+    return run_quick(study)
 
 
 def table(text: str, cell: str, protocol: str) -> dict[str, list[float]]:

@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-import contextlib
-import io
 from types import ModuleType
 
 import pytest
+
+from .conftest import run_quick
 
 
 @pytest.fixture(scope="module")
@@ -16,11 +16,7 @@ def study(load_bench) -> ModuleType:
 
 @pytest.fixture(scope="module")
 def quick(study: ModuleType) -> tuple[int, str]:
-    """``--quick`` in this process: the exit status and stdout."""
-    out = io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(io.StringIO()):
-        code = study.main(["--quick", "--jobs", "1"])
-    return code, out.getvalue()
+    return run_quick(study)
 
 
 def series(text: str, name: str) -> dict[str, list[float]]:
