@@ -21,7 +21,7 @@ MODULE WobjCalib(SYSMODULE, NOSTEPIN)
     !   scWobjBookErrors   books the errors below (and LinAlgQR's)
     !   RECORD scwobjres   frame, old, shift, transMm, rotDeg, maxErr, meanErr, maxIndex,
     !                      u95Pos, u95Rot, count, oframe, inverted
-    !   CONST SC_WOBJ_MAXPTS, SC_WOBJ_MINSPREAD, SC_WOBJ_MATCHTOL, SC_WOBJ_MAXERR,
+    !   CONST SC_WOBJ_MAXPTS, SC_WOBJ_MINPTS, SC_WOBJ_MINSPREAD, SC_WOBJ_MATCHTOL, SC_WOBJ_MAXERR,
     !       SC_WOBJ_MEANERR, SC_WOBJ_UILINE
     !
     ! Errors RAISEd to the caller (booked on first use; Result is unchanged after any):
@@ -41,6 +41,8 @@ MODULE WobjCalib(SYSMODULE, NOSTEPIN)
 
     ! Most spheres: DefAccFrame takes 3 to 10 point pairs.
     CONST num SC_WOBJ_MAXPTS := 10;
+    ! Fewest spheres: DefAccFrame's least number of point pairs.
+    CONST num SC_WOBJ_MINPTS := 3;
     ! Collinear limit, mm: the rotation about a line through the centres is undetermined.
     CONST num SC_WOBJ_MINSPREAD := 10;
     ! Largest accepted difference of a pair distance, nominal vs measured, mm (docs/api.md).
@@ -182,7 +184,7 @@ MODULE WobjCalib(SYSMODULE, NOSTEPIN)
     ! A sphere count: an integer, at most the array, 3..SC_WOBJ_MAXPTS.
     LOCAL PROC CheckCount(num count, num capacity)
         IF count <> Trunc(count) OR count > capacity RAISE ERR_SC_BADARG;
-        IF count < 3 RAISE ERR_SC_FEWSPHERES;
+        IF count < SC_WOBJ_MINPTS RAISE ERR_SC_FEWSPHERES;
         IF count > SC_WOBJ_MAXPTS RAISE ERR_SC_BADARG;
     ENDPROC
 
@@ -466,7 +468,7 @@ MODULE WobjCalib(SYSMODULE, NOSTEPIN)
         VAR string name := "uframe";
 
         scWobjBookErrors;
-        IF NOT Result.count >= 3 RAISE ERR_SC_FEWSPHERES;
+        IF NOT Result.count >= SC_WOBJ_MINPTS RAISE ERR_SC_FEWSPHERES;
         now := WObj.uframe;
         IF Result.oframe THEN
             now := WObj.oframe;

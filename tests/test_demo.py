@@ -5,6 +5,7 @@ its plots and the offline program. The goals are not asserted: benchmarks measur
 from __future__ import annotations
 
 import csv
+import dataclasses
 import json
 import math
 from pathlib import Path
@@ -12,7 +13,7 @@ from typing import Any
 
 import numpy as np
 import pytest
-from spherecal.cell.scenario import cad_tooldata, load_scenario
+from spherecal.cell.scenario import ScenarioError, cad_tooldata, load_scenario
 from spherecal.cell.transforms import quat_to_matrix, rotation_angle
 from spherecal.cell.truth import effective_uframe, model_points
 from spherecal.demo import (
@@ -239,3 +240,15 @@ def test_the_offline_program_passes_the_check_and_holds_the_cad() -> None:
     tool, cad = prog.get("tProbe"), cad_tooldata(SCENARIO)
     np.testing.assert_allclose(np.concatenate(tool[1]), np.concatenate(cad[1]), atol=1e-6)
     assert len(prog.get("pTargets")) == len(prog.get("targetNames")) == len(fixture.spheres)
+
+
+def test_fixture_spheres_of_different_radii_are_refused() -> None:
+    """scCalibrate takes one ContactRadius: a fixture whose spheres differ is the scenario's
+    fault, named before anything runs."""
+    s = load_scenario(DEFAULT_SCENARIO)
+    assert s.fixture is not None
+    first, *rest = s.fixture.spheres
+    bigger = dataclasses.replace(first, radius=first.radius + 2.0)
+    fixture = dataclasses.replace(s.fixture, spheres=(bigger, *rest))
+    with pytest.raises(ScenarioError, match="radii differ"):
+        run_demo(dataclasses.replace(s, fixture=fixture), DEFAULT_SEED, out=None)

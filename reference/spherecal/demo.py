@@ -255,6 +255,12 @@ class Demo:
         if not verify:
             raise ScenarioError(f"{scenario.source}: the [fixture] has no sphere of role verify")
         self.verify = verify[0]
+        radii = {sp.radius for sp in self.fixture.spheres}
+        if len(radii) > 1:  # scCalibrate takes one ContactRadius for every sphere
+            raise ScenarioError(
+                f"{scenario.source}: the [fixture] spheres' radii differ ({sorted(radii)}); "
+                "the demo's scCalibrate call takes one ContactRadius"
+            )
         self.ctrl = VirtualController(home=home, scenario=scenario, seed=seed)
         self.ctrl.pendant = DialoguePendant(answers, echo)
         self.prog = Program(check_task(list(_library()), False, self.ctrl.signals()), self.ctrl)

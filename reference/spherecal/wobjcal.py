@@ -26,7 +26,7 @@ FloatArray = NDArray[np.float64]
 WOBJCALIB = "WobjCalib.mod"
 """The RAPID module whose limits are used here."""
 
-MIN_POINTS = 3
+MIN_POINTS = int(rapid_num(WOBJCALIB, "SC_WOBJ_MINPTS"))
 """Fewest spheres: DefAccFrame's least number of pairs."""
 
 MAX_POINTS = int(rapid_num(WOBJCALIB, "SC_WOBJ_MAXPTS"))
