@@ -3,12 +3,16 @@
 from __future__ import annotations
 
 import re
+import shlex
+import tomllib
 from pathlib import Path
 
 import numpy as np
 import pytest
-from spherecal.cli import main
+from spherecal import __version__
+from spherecal.cli import build_parser, main
 from spherecal.probing import DEFAULT_MODE, MODES, max_points
+from spherecal.rapidlib import rapid_string
 
 
 def write(dir_: Path, name: str, text: str) -> Path:
@@ -588,3 +592,32 @@ def test_demo_without_matplotlib_writes_the_report_and_says_what_to_install(
     code, out, err = cli(["demo", "--out", tmp_path], capsys)
     assert code == 2 and out == f"summary of run\nwrote {tmp_path / 'report.json'}\n"
     assert "pip install 'spherecal[demo]'" in err
+
+
+def test_version_is_the_package_and_the_rapid_librarys(capsys) -> None:
+    """--version prints pyproject.toml's version, which SC_VERSION of scFlow.mod equals."""
+    code, out, err = cli(["--version"], capsys)
+    with (Path(__file__).parents[1] / "pyproject.toml").open("rb") as f:
+        home = tomllib.load(f)["project"]["version"]
+    assert (code, out, err) == (0, f"spherecal {home}\n", "")
+    assert __version__ == home == rapid_string("scFlow.mod", "SC_VERSION")
+
+
+def examples(help_text: str) -> list[list[str]]:
+    """The command lines (argv without the program) under the help's "example:"."""
+    lines = help_text.split("\nexample:\n", 1)[1].splitlines()
+    argvs = [shlex.split(line) for line in lines if line.strip()]
+    prefixes = (["spherecal"], ["python", "-m", "spherecal"])
+    assert all(any(a[: len(p)] == p for p in prefixes) for a in argvs), argvs
+    return [a[a.index("spherecal") + 1 :] for a in argvs]
+
+
+@pytest.mark.parametrize("command", [[], ["check"], ["run"], ["probe"], ["tcp"], ["demo"]])
+def test_every_help_shows_an_example_that_parses(command: list[str], capsys) -> None:
+    code, out, err = cli([*command, "--help"], capsys)
+    assert (code, err) == (0, "")
+    argvs = examples(out)
+    assert argvs
+    for argv in argvs:
+        args = build_parser().parse_args(argv)
+        assert not command or args.command == command[0], argv

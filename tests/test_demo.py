@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+from spherecal import __version__
 from spherecal.cell.scenario import cad_tooldata, load_scenario
 from spherecal.cell.transforms import quat_to_matrix, rotation_angle
 from spherecal.cell.truth import effective_uframe, model_points
@@ -106,6 +107,13 @@ def test_spheres_against_the_cells_truth(demo) -> None:
         assert 0 < s["error_mm"] < 1.0  # found: far closer than the 3 mm displacement
     # the kinematic errors are in the truth: the model sees the spheres 0.5-1 mm off
     assert np.linalg.norm(np.subtract(true_tcp, physical), axis=1).min() > 0.3
+
+
+def test_the_report_and_the_log_carry_the_package_version(demo) -> None:
+    """report.json's version is the package's; the log's first row is scFlow's SC_VERSION."""
+    run, report, out = demo
+    assert report["version"] == __version__
+    assert log_rows(out, run)[0][:3] == ["log", "SphereCal", __version__]
 
 
 def test_fitted_centres_are_the_flows(demo) -> None:

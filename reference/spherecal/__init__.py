@@ -1,3 +1,7 @@
 """SphereCal: sphere-probing calibration for ABB robots, with a RAPID reference interpreter."""
 
-__version__ = "0.1.0"
+from importlib.metadata import version
+
+#: The library's version. Its one home is pyproject.toml (read here from the installed
+#: metadata); SC_VERSION in rapid/scFlow.mod must stay a RAPID literal and is tested against it.
+__version__ = version("spherecal")

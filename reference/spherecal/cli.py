@@ -9,6 +9,7 @@ import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
+from . import __version__
 from .cell.scenario import ScenarioError
 from .demo import DEFAULT_SCENARIO, DEFAULT_SEED, run_demo, summary
 from .probing import DEFAULT_MODE, MIN_POINTS, MODES, max_points, probe_scenario
@@ -32,6 +33,14 @@ RAPID_SUFFIXES = (".mod", ".sys", ".modx", ".sysx")
 EXIT_RAPID_ERROR = 1
 EXIT_CHECK_ERROR = 2
 EXIT_INTERNAL = 3
+#: One realistic command line per subcommand, shown by its --help (and tested to parse).
+EXAMPLES = {
+    "check": "spherecal check --robotware all rapid/",
+    "run": "spherecal run prog.mod --main main --answers answers.txt --scenario ideal --seed 1",
+    "probe": "spherecal probe --scenario thesis-irb1600id --mode contact --points 12 --seed 1",
+    "tcp": "spherecal tcp --scenario thesis-irb1600id --method cup --poses 12 --tilt 25 --json",
+    "demo": "spherecal demo --scenario fixture-irb1600id --seed 7 --out out",
+}
 
 
 def rapid_files(paths: Sequence[str]) -> list[Path]:
@@ -262,10 +271,32 @@ def _angle(text: str) -> float:
     return value
 
 
+def _epilog(*examples: str) -> str:
+    """The --help's closing lines: the command lines given, as typed."""
+    return "example:\n" + "".join(f"  {e}\n" for e in examples)
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="spherecal", description=__doc__)
-    sub = parser.add_subparsers(dest="command", required=True)
-    p = sub.add_parser("check", help="check RAPID modules as a controller would load them")
+    parser = argparse.ArgumentParser(
+        prog="spherecal",
+        description=__doc__,
+        epilog=_epilog(
+            EXAMPLES["demo"], EXAMPLES["check"].replace("spherecal", "python -m spherecal", 1)
+        ),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    commands = parser.add_subparsers(dest="command", required=True)
+
+    def sub(name: str, help: str) -> argparse.ArgumentParser:
+        return commands.add_parser(
+            name,
+            help=help,
+            epilog=_epilog(EXAMPLES[name]),
+            formatter_class=argparse.RawDescriptionHelpFormatter,
+        )
+
+    p = sub("check", help="check RAPID modules as a controller would load them")
     p.add_argument("paths", nargs="+", help="module files or directories (one task each)")
     p.add_argument(
         "--robotware",
@@ -274,7 +305,7 @@ def build_parser() -> argparse.ArgumentParser:
         help=f"RobotWare versions the code must load on (default: {DEFAULT_TARGET})",
     )
     p.set_defaults(func=cmd_check)
-    p = sub.add_parser("run", help="run RAPID modules on the virtual controller")
+    p = sub("run", help="run RAPID modules on the virtual controller")
     p.add_argument("files", nargs="+", help="module files (or directories) of one task")
     p.add_argument("--main", default="main", help="entry PROC (default: main)")
     p.add_argument("--answers", help="file of pendant answers, one per line")
@@ -283,7 +314,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--scenario", help="robot cell preset or TOML file (default: ideal)")
     p.add_argument("--seed", type=_seed, default=None, help="seed of the cell's noise (>= 0)")
     p.set_defaults(func=cmd_run)
-    p = sub.add_parser("probe", help="probe every sphere of a scenario in the virtual cell")
+    p = sub("probe", help="probe every sphere of a scenario in the virtual cell")
     p.add_argument("--scenario", required=True, help="preset name or TOML file")
     p.add_argument(
         "--points",
@@ -304,7 +335,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=cmd_probe)
-    p = sub.add_parser("tcp", help="calibrate the probe TCP in the virtual cell (TcpCalib.mod)")
+    p = sub("tcp", help="calibrate the probe TCP in the virtual cell (TcpCalib.mod)")
     p.add_argument("--scenario", required=True, help="preset name or TOML file")
     p.add_argument(
         "--poses",
@@ -330,7 +361,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=cmd_tcp)
-    p = sub.add_parser(
+    p = sub(
         "demo", help="calibrate the TCP and the fixture's work object in the virtual cell (scFlow)"
     )
     p.add_argument(

@@ -11,7 +11,7 @@ from functools import cache
 from importlib import resources
 from pathlib import Path
 
-from .rapid.ast import Aggregate, Expr, NumLit, UnOp
+from .rapid.ast import Aggregate, Expr, NumLit, StrLit, UnOp
 from .rapid.parser import parse_module
 
 
@@ -54,3 +54,11 @@ def rapid_nums(file: str, name: str) -> tuple[float, ...]:
     if not isinstance(init, Aggregate):
         raise ValueError(f"{file}: {name} is not an array literal")
     return tuple(_num(item, f"{file}: {name}") for item in init.items)
+
+
+def rapid_string(file: str, name: str) -> str:
+    """The string literal that initialises ``name`` in the library module ``file``."""
+    init = _initial(file, name)
+    if not isinstance(init, StrLit):
+        raise ValueError(f"{file}: {name} is not a string literal")
+    return init.value

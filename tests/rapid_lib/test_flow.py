@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+import spherecal
 from spherecal import wobjcal
 from spherecal.cell import truth
 from spherecal.cell.scenario import (
@@ -31,12 +32,10 @@ from spherecal.cell.scenario import (
 )
 from spherecal.cell.transforms import matrix_to_quat, quat_to_matrix, rot_axis
 from spherecal.frames import Frame
-from spherecal.rapid import ast as A
 from spherecal.rapid.controller import VirtualController
 from spherecal.rapid.errors import RapidError, rapid_error
-from spherecal.rapid.parser import parse_module
 from spherecal.rapid.values import copy_value
-from spherecal.rapidlib import rapid_num
+from spherecal.rapidlib import rapid_num, rapid_string
 from spherecal.tcpcal import above, teach
 
 from ..conftest import api_example
@@ -596,16 +595,14 @@ def test_a_long_logdir_is_refused_before_the_log():
 
 def sc_version() -> str:
     """SC_VERSION, the string literal in rapid/scFlow.mod."""
-    path = ROOT / "rapid" / "scFlow.mod"
-    module = parse_module(path.read_text(encoding="latin-1"), "scFlow")
-    (decl,) = (d for d in module.data if d.name == "SC_VERSION")
-    assert isinstance(decl.init, A.StrLit)
-    return decl.init.value
+    return rapid_string("scFlow.mod", "SC_VERSION")
 
 
 def test_sc_version_is_the_package_version():
+    """pyproject.toml is the version's one home; the RAPID literal must equal it."""
     with (ROOT / "pyproject.toml").open("rb") as f:
-        assert sc_version() == tomllib.load(f)["project"]["version"]
+        home = tomllib.load(f)["project"]["version"]
+    assert sc_version() == home == spherecal.__version__
 
 
 # ----------------------------------------------------------------------------- integrator
