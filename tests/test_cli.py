@@ -588,3 +588,24 @@ def test_demo_without_matplotlib_writes_the_report_and_says_what_to_install(
     code, out, err = cli(["demo", "--out", tmp_path], capsys)
     assert code == 2 and out == f"summary of run\nwrote {tmp_path / 'report.json'}\n"
     assert "pip install 'spherecal[demo]'" in err
+
+
+def test_fit_checks_a_flow_log_and_plots(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from spherecal.demo import run_demo
+
+    run_demo(seed=1, out=tmp_path)
+    (log,) = (tmp_path / "home" / "SphereCal").glob("SC_*.csv")
+    assert main(["fit", str(log), "--plot", str(tmp_path / "p.png")]) == 0
+    out = capsys.readouterr().out
+    assert "all within tolerance: 25 lines, 0 failed" in out
+    assert (tmp_path / "p.png").read_bytes()[:4] == b"\x89PNG"
+    log.write_text(log.read_text().replace("end,OK,", "end,OK,x"))
+    assert main(["fit", str(log)]) == 2
+    assert ": not a number: 'x" in capsys.readouterr().err
+
+
+def test_fit_missing_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["fit", str(tmp_path / "no.csv")]) == 2
+    assert capsys.readouterr().err == f"{tmp_path / 'no.csv'}: no such file\n"

@@ -9,6 +9,7 @@ import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
+from . import logcheck
 from .cell.scenario import ScenarioError
 from .demo import DEFAULT_SCENARIO, DEFAULT_SEED, run_demo, summary
 from .probing import DEFAULT_MODE, MIN_POINTS, MODES, max_points, probe_scenario
@@ -188,6 +189,31 @@ def cmd_demo(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_fit(args: argparse.Namespace) -> int:
+    """Re-check a scCalibrate log with the numpy reference (spherecal.logcheck)."""
+    try:
+        log = logcheck.read_log(Path(args.log))
+    except logcheck.LogError as exc:
+        print(exc, file=sys.stderr)
+        return EXIT_CHECK_ERROR
+    lines, good = logcheck.report(log)
+    print("\n".join(lines))
+    if args.plot:
+        try:
+            print(f"wrote {logcheck.plot(log, Path(args.plot))}")
+        except ImportError:
+            print(
+                "spherecal fit: --plot needs matplotlib: pip install 'spherecal[demo]'",
+                file=sys.stderr,
+            )
+            return EXIT_CHECK_ERROR
+    failed = logcheck.failure(log)
+    if failed:
+        print(failed, file=sys.stderr)
+        return EXIT_CHECK_ERROR
+    return 0 if good else EXIT_RAPID_ERROR
+
+
 def tcp_table(run: TcpRun) -> str:
     """The result as rows x, y, z of the flange frame, with what each row is."""
     u95 = [run.k2 * s for s in run.sigma_mm] if run.k2 > 0 else None
@@ -351,6 +377,12 @@ def build_parser() -> argparse.ArgumentParser:
         "(default out)",
     )
     p.set_defaults(func=cmd_demo)
+    p = sub.add_parser(
+        "fit", help="re-check a scCalibrate log (docs/log-format.md) with the numpy reference"
+    )
+    p.add_argument("log", help="the CSV log (HOME:/SphereCal/SC_<date>_<time>.csv)")
+    p.add_argument("--plot", help="PNG of the points, both fitted spheres and the residuals")
+    p.set_defaults(func=cmd_fit)
     return parser
 
 
