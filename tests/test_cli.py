@@ -599,7 +599,7 @@ def test_fit_checks_a_flow_log_and_plots(
     (log,) = (tmp_path / "home" / "SphereCal").glob("SC_*.csv")
     assert main(["fit", str(log), "--plot", str(tmp_path / "p.png")]) == 0
     out = capsys.readouterr().out
-    assert "all within tolerance: 25 lines, 0 failed" in out
+    assert "all within tolerance: 26 lines, 0 failed" in out
     assert (tmp_path / "p.png").read_bytes()[:4] == b"\x89PNG"
     log.write_text(log.read_text().replace("end,OK,", "end,OK,x"))
     assert main(["fit", str(log)]) == 2

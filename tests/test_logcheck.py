@@ -26,7 +26,7 @@ def write(tmp_path: Path, text: str) -> Path:
 def test_the_flow_log_agrees_within_tolerance(tmp_path: Path, log_text: str) -> None:
     lines, good = logcheck.report(logcheck.read_log(write(tmp_path, log_text)))
     assert good, "\n".join(lines)
-    assert sum(" OK" in line for line in lines) == 25  # 5 spheres x 4 + 5 frame lines
+    assert sum(" OK" in line for line in lines) == 26  # 5 spheres x 4, 5 frame lines, verify
     assert any(line.startswith("TCP: not re-fitted") for line in lines)
 
 
@@ -96,4 +96,38 @@ def test_a_failed_run(tmp_path: Path, log_text: str) -> None:
     assert logcheck.failure(log) == (
         f"{tmp_path / 'log.csv'}:{k + 1}: the run failed (ERROR): "
         "ERR_SC_NOCONTACT in phase sphere 4"
+    )
+
+
+def test_points_the_reference_cannot_fit_fail(tmp_path: Path, log_text: str) -> None:
+    rows = [
+        ",".join([*r.split(",")[:3], "1.000", "2.000", "3.000"]) if r.startswith("point,S4,") else r
+        for r in log_text.split("\n")
+    ]
+    lines, good = logcheck.report(logcheck.read_log(write(tmp_path, "\n".join(rows))))
+    assert not good
+    assert any(line.startswith("S4: the reference cannot fit") and "FAIL" in line for line in lines)
+
+
+def test_a_controller_refusal_the_reference_does_not_share_fails(
+    tmp_path: Path, log_text: str
+) -> None:
+    rows = [r for r in log_text.split("\n") if not r.startswith("corr,frame")]
+    k = next(i for i, r in enumerate(rows) if r.startswith("corr,old,pos"))
+    rows.insert(k, "corr,fail,0.5000,0.4000,2,0")
+    lines, good = logcheck.report(logcheck.read_log(write(tmp_path, "\n".join(rows))))
+    assert not good
+    assert "frame: the controller refused the correction, the reference does not FAIL" in lines
+
+
+def test_a_refusal_both_make_agrees(tmp_path: Path, log_text: str) -> None:
+    rows = [r for r in log_text.split("\n") if not r.startswith("corr,frame")]
+    rows = ["args,limits,0.0500,0.0400,0.3000" if r.startswith("args,limits") else r for r in rows]
+    k = next(i for i, r in enumerate(rows) if r.startswith("corr,old,pos"))
+    rows.insert(k, "corr,fail,0.1676,0.1498,2,0")
+    lines, good = logcheck.report(logcheck.read_log(write(tmp_path, "\n".join(rows))))
+    assert good, "\n".join(lines)
+    assert any(
+        line.startswith("frame: the reference refuses") and "ERR_SC_WOBJRESID" in line
+        for line in lines
     )

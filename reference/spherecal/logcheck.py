@@ -76,6 +76,7 @@ TOLERANCE: dict[str, float] = {
     "resid": 0.001,
     "u95 pos": 0.001,
     "u95 rot": 0.0005,
+    "verify": 0.002,
 }
 """|controller - reference| allowed: the log's own rounding (positions to 0.001 mm, i.e.
 +-0.0005, which also perturbs every refitted point; residuals, radii and sigmas to 0.0001 mm;
@@ -282,38 +283,71 @@ def frame_rows(log: Log) -> list[Row]:
     ]
 
 
+def verify_rows(log: Log) -> list[Row]:
+    """The verification error |fitted V - VerifyAt| with V re-fitted."""
+    if not (log.has("verify,error") and "V" in log.points and log.has("nominal,V")):
+        return []
+    error = np.linalg.norm(refit(log, "V").centre - np.array(log.nums("nominal,V")))
+    return [_row("V", "verify", log.nums("verify,error")[:1], [float(error)])]
+
+
 TCP_NOTE = (
     "TCP: not re-fitted: the log holds the calibrated TCP, its residuals and sigma but not the "
     "poses (the flange poses and the probed centre per pose would be needed)"
 )
 
 
-def _cells(values: list[float]) -> str:
-    return " ".join(f"{v:10.4f}" for v in values)
+def _cells(values: list[float], digits: int) -> str:
+    return " ".join(f"{v:{digits + 6}.{digits}f}" for v in values)
+
+
+def _frame_lines(log: Log) -> tuple[list[Row], list[tuple[str, bool]]]:
+    """The frame's rows, or a note when the controller or the reference refused it."""
+    refused = log.has("corr,fail") or log.has("corr,pair")
+    if not (refused or log.has("corr,frame,rot")):
+        return [], []
+    try:
+        rows = frame_rows(log)
+    except wobjcal.WobjError as exc:
+        return [], [(f"frame: the reference refuses the correction: {exc}", refused)]
+    if refused:
+        return [], [("frame: the controller refused the correction, the reference does not", False)]
+    return rows, []
 
 
 def report(log: Log) -> tuple[list[str], bool]:
     """The comparison table and whether every line is within its tolerance."""
-    rows = [r for t in sphere_tags(log) for r in sphere_rows(log, t)]
-    out = [f"{log.path}: SphereCal {log.version}, LOG_FORMAT {LOG_FORMAT}; mm, deg"]
-    try:
-        rows += frame_rows(log)
-    except wobjcal.WobjError as exc:
-        out.append(f"frame: the reference refuses the correction too: {exc}")
-    out.append(f"{'':<6}{'':<8} {'controller / reference':<45} {'diff':>9} {'tol':>7}")
+    rows: list[Row] = []
+    notes: list[tuple[str, bool]] = []
+    for tag in sphere_tags(log):
+        try:
+            rows += sphere_rows(log, tag)
+        except sphere_fit.SphereFitError as exc:
+            notes.append((f"{tag}: the reference cannot fit the points: {exc}", False))
+    frame, frame_notes = _frame_lines(log)
+    rows += frame + verify_rows(log)
+    notes += frame_notes
+    out = [
+        f"{log.path}: SphereCal {log.version}, LOG_FORMAT {LOG_FORMAT}; mm, deg (rot: the "
+        "quaternion, diff: the angle between them)",
+        f"{'':<14} {'controller, then reference':<45} {'diff':>9} {'tol':>7}",
+    ]
     for r in rows:
         verdict = "OK" if r.ok else "FAIL"
-        out.append(f"{r.what:<6}{r.quantity:<8} {_cells(r.controller)}")
+        digits = 6 if r.quantity == "rot" else 4
+        out.append(f"{r.what:<6}{r.quantity:<8} {_cells(r.controller, digits)}")
         out.append(
-            f"{'':<14} {_cells(r.reference):<45} {r.diff:9.5f} {TOLERANCE[r.quantity]:7.4f} "
-            f"{verdict}"
+            f"{'':<14} {_cells(r.reference, digits):<45} {r.diff:9.5f} "
+            f"{TOLERANCE[r.quantity]:7.4f} {verdict}"
         )
+    out += [f"{text} {'OK' if ok else 'FAIL'}" for text, ok in notes]
     if log.has("tcp,result"):
         out.append(TCP_NOTE)
-    good = all(r.ok for r in rows)
+    failed = sum(not r.ok for r in rows) + sum(not ok for _, ok in notes)
+    good = failed == 0
     out.append(
         f"{'all within tolerance' if good else 'DIFFERENCES beyond tolerance'}: "
-        f"{len(rows)} lines, {sum(not r.ok for r in rows)} failed"
+        f"{len(rows) + len(notes)} lines, {failed} failed"
     )
     return out, good
 
