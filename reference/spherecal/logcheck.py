@@ -302,17 +302,16 @@ def _cells(values: list[float], digits: int) -> str:
 
 
 def _frame_lines(log: Log) -> tuple[list[Row], list[tuple[str, bool]]]:
-    """The frame's rows, or a note when the controller or the reference refused it."""
+    """The frame's rows; a note (and its verdict) when the controller or the reference refused
+    the correction: refusing it both is agreement."""
     refused = log.has("corr,fail") or log.has("corr,pair")
-    if not (refused or log.has("corr,frame,rot")):
-        return [], []
     try:
-        rows = frame_rows(log)
+        if not refused:
+            return frame_rows(log), []
+        recorrect(log)
     except wobjcal.WobjError as exc:
         return [], [(f"frame: the reference refuses the correction: {exc}", refused)]
-    if refused:
-        return [], [("frame: the controller refused the correction, the reference does not", False)]
-    return rows, []
+    return [], [("frame: the controller refused the correction, the reference does not", False)]
 
 
 def report(log: Log) -> tuple[list[str], bool]:
