@@ -292,8 +292,8 @@ def verify_rows(log: Log) -> list[Row]:
 
 
 TCP_NOTE = (
-    "TCP: not re-fitted: the log holds the calibrated TCP, its residuals and sigma but not the "
-    "poses (the flange poses and the probed centre per pose would be needed)"
+    "TCP: not re-fitted: the log has the calibrated TCP, its residuals and sigma, not the poses"
+    "\n     (re-fitting needs each pose's flange pose and probed point)"
 )
 
 
@@ -327,8 +327,7 @@ def report(log: Log) -> tuple[list[str], bool]:
     rows += frame + verify_rows(log)
     notes += frame_notes
     out = [
-        f"{log.path}: SphereCal {log.version}, LOG_FORMAT {LOG_FORMAT}; mm, deg (rot: the "
-        "quaternion, diff: the angle between them)",
+        f"{log.path}: SphereCal {log.version}, LOG_FORMAT {LOG_FORMAT}; mm, deg",
         f"{'':<14} {'controller, then reference':<45} {'diff':>9} {'tol':>7}",
     ]
     for r in rows:
