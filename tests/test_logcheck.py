@@ -131,3 +131,10 @@ def test_a_refusal_both_make_agrees(tmp_path: Path, log_text: str) -> None:
         line.startswith("frame: the reference refuses") and "ERR_SC_WOBJRESID" in line
         for line in lines
     )
+
+
+def test_a_record_the_check_needs_is_missing(tmp_path: Path, log_text: str) -> None:
+    rows = [r for r in log_text.split("\n") if not r.startswith("corr,u95")]
+    log = logcheck.read_log(write(tmp_path, "\n".join(rows)))
+    with pytest.raises(logcheck.LogError, match=rf"log.csv:{len(rows) - 1}: no corr,u95 record"):
+        logcheck.report(log)

@@ -193,10 +193,10 @@ def cmd_fit(args: argparse.Namespace) -> int:
     """Re-check a scCalibrate log with the numpy reference (spherecal.logcheck)."""
     try:
         log = logcheck.read_log(Path(args.log))
+        lines, good = logcheck.report(log)
     except logcheck.LogError as exc:
         print(exc, file=sys.stderr)
         return EXIT_CHECK_ERROR
-    lines, good = logcheck.report(log)
     print("\n".join(lines))
     if args.plot:
         try:

@@ -106,6 +106,10 @@ class Log:
     end: tuple[int, list[str]] | None = None
 
     def nums(self, key: str) -> list[float]:
+        """A record's values; LogError (at the end line) when the check needs a missing one."""
+        if key not in self.records:
+            line = self.end[0] if self.end else 0
+            raise LogError(self.path, line, f"no {key} record, which the check needs")
         return [float(v) for v in self.records[key][1]]
 
     def has(self, key: str) -> bool:
