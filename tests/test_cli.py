@@ -609,3 +609,17 @@ def test_fit_checks_a_flow_log_and_plots(
 def test_fit_missing_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["fit", str(tmp_path / "no.csv")]) == 2
     assert capsys.readouterr().err == f"{tmp_path / 'no.csv'}: no such file\n"
+
+
+def test_fit_a_failed_run(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from spherecal.demo import run_demo
+
+    run_demo(seed=1, out=tmp_path)
+    (log,) = (tmp_path / "home" / "SphereCal").glob("SC_*.csv")
+    rows = log.read_text().split("\n")
+    k = next(i for i, r in enumerate(rows) if r.startswith("sphere,S3,"))
+    log.write_text("\n".join([*rows[:k], "end,ERROR,ERR_SC_NOCONTACT,sphere 3", ""]))
+    assert main(["fit", str(log)]) == 2
+    out, err = capsys.readouterr()
+    assert "all within tolerance: 8 lines, 0 failed" in out
+    assert err == f"{log}:{k + 1}: the run failed (ERROR): ERR_SC_NOCONTACT in phase sphere 3\n"

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
@@ -138,3 +139,25 @@ def test_a_record_the_check_needs_is_missing(tmp_path: Path, log_text: str) -> N
     log = logcheck.read_log(write(tmp_path, "\n".join(rows)))
     with pytest.raises(logcheck.LogError, match=rf"log.csv:{len(rows) - 1}: no corr,u95 record"):
         logcheck.report(log)
+
+
+@pytest.mark.parametrize(
+    ("edit", "message"),
+    [
+        (lambda t: "", "log.csv:1: empty file"),
+        (lambda t: t.replace("args,mode,contact", "args,mode,\xe9"), ":13: not ASCII text"),
+        (lambda t: t + "answer,wobj,OK\n", "a record after the end line"),
+        (lambda t: t.replace("corr,common", "corr,commons"), "unknown record 'corr,commons'"),
+        (lambda t: t.replace("corr,u95,", "corr,u95,1,"), "record too long: corr,u95 has 3"),
+        (lambda t: t.replace("end,OK,482.9", "end,OK,inf"), "not a finite number: 'inf'"),
+        (lambda t: t.replace("corr,flags,4,", "corr,flags,4.5,"), "not an integer: '4.5'"),
+    ],
+)
+def test_other_bad_logs(
+    tmp_path: Path, log_text: str, edit: Callable[[str], str], message: str
+) -> None:
+    path = tmp_path / "log.csv"
+    path.write_bytes(edit(log_text).encode("latin-1"))
+    with pytest.raises(logcheck.LogError) as exc:
+        logcheck.read_log(path)
+    assert str(exc.value).startswith(str(path)) and message in str(exc.value)
