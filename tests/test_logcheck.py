@@ -161,3 +161,14 @@ def test_other_bad_logs(
     with pytest.raises(logcheck.LogError) as exc:
         logcheck.read_log(path)
     assert str(exc.value).startswith(str(path)) and message in str(exc.value)
+
+
+def test_the_plot_of_a_run_cut_in_its_residuals(tmp_path: Path, log_text: str) -> None:
+    rows = log_text.split("\n")
+    k = next(i for i, r in enumerate(rows) if r.startswith("resid,S2,4,"))
+    path = write(tmp_path, "\n".join([*rows[:k], "end,ABORT,sphere 2", ""]))
+    log = logcheck.read_log(path)
+    assert len(log.resid["S2"]) == 3 and len(log.points["S2"]) == 8
+    out = logcheck.plot(log, tmp_path / "p.png")
+    assert out.read_bytes()[:4] == b"\x89PNG"
+    assert logcheck.failure(log) == f"{path}:{k + 1}: the run failed (ABORT): phase sphere 2"

@@ -369,13 +369,20 @@ def plot(log: Log, out: Path) -> Path:
     residuals of both."""
     from matplotlib.figure import Figure  # Agg canvas: no display, no pyplot state
 
-    tags = [t for t in sphere_tags(log) if log.has(f"fit,{t},centre")]
+    fits = {}
+    for tag in sphere_tags(log):
+        if log.has(f"fit,{tag},centre") and log.has(f"fit,{tag},radius"):
+            try:
+                fits[tag] = refit(log, tag)
+            except sphere_fit.SphereFitError:
+                continue  # the report says so; nothing to draw
+    tags = list(fits)
     fig = Figure(figsize=(4 * max(len(tags), 1), 7))
     u, v = np.mgrid[0 : 2 * np.pi : 16j, 0 : np.pi : 9j]
     unit = np.stack([np.cos(u) * np.sin(v), np.sin(u) * np.sin(v), np.cos(v)])
     for k, tag in enumerate(tags):
         ax = fig.add_subplot(2, len(tags), k + 1, projection="3d")
-        p, ref = np.array(log.points[tag]), refit(log, tag)
+        p, ref = np.array(log.points[tag]), fits[tag]
         ax.scatter(*p.T, color="k", s=8, label="points")
         ctrl_c, ctrl_r = log.nums(f"fit,{tag},centre"), log.nums(f"fit,{tag},radius")[0]
         for c, r, colour, name in (
@@ -388,7 +395,8 @@ def plot(log: Log, out: Path) -> Path:
         ax.legend(fontsize=6)
         res = fig.add_subplot(2, len(tags), len(tags) + k + 1)
         j = np.arange(1, len(p) + 1)
-        res.bar(j - 0.2, log.resid.get(tag, [0.0] * len(p))[: len(p)], 0.4, label="controller")
+        ctrl = (log.resid.get(tag, []) + [float("nan")] * len(p))[: len(p)]  # a run cut short
+        res.bar(j - 0.2, ctrl, 0.4, label="controller")
         res.bar(j + 0.2, ref.residuals, 0.4, label="reference")
         res.set_xlabel("point")
         res.set_ylabel("residual, mm")
