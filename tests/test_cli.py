@@ -612,7 +612,7 @@ def examples(help_text: str) -> list[list[str]]:
     return [a[a.index("spherecal") + 1 :] for a in argvs]
 
 
-@pytest.mark.parametrize("command", [[], ["check"], ["run"], ["probe"], ["tcp"], ["demo"]])
+@pytest.mark.parametrize("command", [[], ["check"], ["run"], ["probe"], ["tcp"], ["demo"], ["fit"]])
 def test_every_help_shows_an_example_that_parses(command: list[str], capsys) -> None:
     code, out, err = cli([*command, "--help"], capsys)
     assert (code, err) == (0, "")
@@ -621,3 +621,38 @@ def test_every_help_shows_an_example_that_parses(command: list[str], capsys) -> 
     for argv in argvs:
         args = build_parser().parse_args(argv)
         assert not command or args.command == command[0], argv
+
+
+def test_fit_checks_a_flow_log_and_plots(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from spherecal.demo import run_demo
+
+    run_demo(seed=1, out=tmp_path)
+    (log,) = (tmp_path / "home" / "SphereCal").glob("SC_*.csv")
+    assert main(["fit", str(log), "--plot", str(tmp_path / "p.png")]) == 0
+    out = capsys.readouterr().out
+    assert "all within tolerance: 26 lines, 0 failed" in out
+    assert (tmp_path / "p.png").read_bytes()[:4] == b"\x89PNG"
+    log.write_text(log.read_text().replace("end,OK,", "end,OK,x"))
+    assert main(["fit", str(log)]) == 2
+    assert ": not a number: 'x" in capsys.readouterr().err
+
+
+def test_fit_missing_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["fit", str(tmp_path / "no.csv")]) == 2
+    assert capsys.readouterr().err == f"{tmp_path / 'no.csv'}: no such file\n"
+
+
+def test_fit_a_failed_run(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from spherecal.demo import run_demo
+
+    run_demo(seed=1, out=tmp_path)
+    (log,) = (tmp_path / "home" / "SphereCal").glob("SC_*.csv")
+    rows = log.read_text().split("\n")
+    k = next(i for i, r in enumerate(rows) if r.startswith("sphere,S3,"))
+    log.write_text("\n".join([*rows[:k], "end,ERROR,ERR_SC_NOCONTACT,sphere 3", ""]))
+    assert main(["fit", str(log)]) == 2
+    out, err = capsys.readouterr()
+    assert "all within tolerance: 8 lines, 0 failed" in out
+    assert err == f"{log}:{k + 1}: the run failed (ERROR): ERR_SC_NOCONTACT in phase sphere 3\n"

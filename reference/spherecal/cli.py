@@ -9,7 +9,7 @@ import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
-from . import __version__
+from . import __version__, logcheck
 from .cell.scenario import ScenarioError
 from .demo import DEFAULT_SCENARIO, DEFAULT_SEED, run_demo, summary
 from .probing import DEFAULT_MODE, MIN_POINTS, MODES, max_points, probe_scenario
@@ -40,6 +40,7 @@ EXAMPLES = {
     "probe": "spherecal probe --scenario thesis-irb1600id --mode contact --points 12 --seed 1",
     "tcp": "spherecal tcp --scenario thesis-irb1600id --method cup --poses 12 --tilt 25 --json",
     "demo": "spherecal demo --scenario fixture-irb1600id --seed 7 --out out",
+    "fit": "spherecal fit out/home/SphereCal/SC_20260101_080000.csv --plot out/fit.png",
 }
 
 
@@ -195,6 +196,31 @@ def cmd_demo(args: argparse.Namespace) -> int:
     for path in plots:
         print(f"wrote {path}")
     return 0
+
+
+def cmd_fit(args: argparse.Namespace) -> int:
+    """Re-check a scCalibrate log with the numpy reference (spherecal.logcheck)."""
+    try:
+        log = logcheck.read_log(Path(args.log))
+        lines, good = logcheck.report(log)
+    except logcheck.LogError as exc:
+        print(exc, file=sys.stderr)
+        return EXIT_CHECK_ERROR
+    print("\n".join(lines))
+    if args.plot:
+        try:
+            print(f"wrote {logcheck.plot(log, Path(args.plot))}")
+        except ImportError:
+            print(
+                "spherecal fit: --plot needs matplotlib: pip install 'spherecal[demo]'",
+                file=sys.stderr,
+            )
+            return EXIT_CHECK_ERROR
+    failed = logcheck.failure(log)
+    if failed:
+        print(failed, file=sys.stderr)
+        return EXIT_CHECK_ERROR
+    return 0 if good else EXIT_RAPID_ERROR
 
 
 def tcp_table(run: TcpRun) -> str:
@@ -382,6 +408,10 @@ def build_parser() -> argparse.ArgumentParser:
         "(default out)",
     )
     p.set_defaults(func=cmd_demo)
+    p = sub("fit", help="re-check a scCalibrate log (docs/log-format.md) with the numpy reference")
+    p.add_argument("log", help="the CSV log (HOME:/SphereCal/SC_<date>_<time>.csv)")
+    p.add_argument("--plot", help="PNG of the points, both fitted spheres and the residuals")
+    p.set_defaults(func=cmd_fit)
     return parser
 
 
