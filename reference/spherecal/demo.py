@@ -22,7 +22,6 @@ refuses (e.g. ERR_SC_WOBJRESID, ERR_SC_VERIFY) raises spherecal.rapid.errors.Rap
 
 from __future__ import annotations
 
-import csv
 import tempfile
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -32,7 +31,7 @@ from typing import Any
 
 import numpy as np
 
-from . import __version__
+from . import __version__, logcheck
 from .cell.errors import CellError
 from .cell.scenario import (
     FixtureData,
@@ -368,11 +367,11 @@ class Demo:
         """Every fixture sphere the flow measured: the reference spheres' fits (world) from
         \\Fits, the verification sphere's centre (corrected work object) mapped to world,
         the probe points and the verification fit's radius from the run's CSV log."""
-        log = read_log(self.ctrl.files.resolve(result["logFile"], None))
+        log = logcheck.read_log(self.ctrl.files.resolve(result["logFile"], None))
         corrected = pose_frame(_pose(self.fixture.oframe)).then(pose_frame(result["wobj"]["frame"]))
         fits = [record(self.fit_type, f) for f in out["Fits"]]
         measured = [(f["centre"], f["radius"]) for f in fits]
-        measured.append((corrected.apply(result["verifyCentre"]), log.radius["V"]))
+        measured.append((corrected.apply(result["verifyCentre"]), log.nums("fit,V,radius")[0]))
         points = [log.points[f"S{i + 1}"] for i in range(len(self.reference))]
         points.append([list(map(float, p)) for p in corrected.apply(log.points["V"])])
         world = {sp.name: sp.centre for sp in self.scenario.spheres}
@@ -471,27 +470,6 @@ def record(ty: Type, value: list[Any], inner: str | None = None) -> dict[str, An
     if inner is not None:
         out[inner] = record(dict(fields)[inner], out[inner])
     return out
-
-
-@dataclass
-class Log:
-    """What the demo reads from scCalibrate's CSV log (docs/log-format.md): the probe points
-    and fitted radius per sphere tag (S1.., V), each in the frame it was probed in."""
-
-    points: dict[str, list[list[float]]]
-    radius: dict[str, float]
-
-
-def read_log(path: Path) -> Log:
-    points: dict[str, list[list[float]]] = {}
-    radius: dict[str, float] = {}
-    with path.open(newline="", encoding="latin-1") as f:
-        for row in csv.reader(f):
-            if row[0] == "point":
-                points.setdefault(row[1], []).append([float(v) for v in row[3:6]])
-            elif row[:1] == ["fit"] and row[2] == "radius":
-                radius[row[1]] = float(row[3])
-    return Log(points, radius)
 
 
 def run_demo(
